@@ -1,95 +1,90 @@
-"""Generate fstcheck/solve/time/banded_unrolled.py: banded Cholesky solves with the band held in
-local variables (registers) for fixed bandwidths. Run: python tools/gen_banded_unrolled.py"""
+"""Generate fstcheck/solve/time/banded_unrolled.py: banded LDL^T solves with the band held in
+local variables (registers) for fixed bandwidths. Run: python tools/gen_banded_unrolled.py
+
+Storage (fstcheck.solve.time.banded.factor_rows): L[i, k] = L_chol[i + k, i] for k = 1..w (unit
+lower factor, A = L D L^T, row i of L^T), d[i] = 1/D[i]. Each row's dependency chain is one
+fused multiply-add in both sweeps: forward, the right-hand side of row j+1 is added to the
+pending correction before the row-j unknown is known; back, the terms are accumulated from the
+farthest known unknown to the nearest, so only the last multiply-add waits for the previous row.
+The kernels are compiled with fastmath={'contract'} only (fused multiply-add, no reassociation),
+so that this order is kept.
+"""
 from pathlib import Path
 
 WIDTHS = (4, 8, 12)
+FLAGS = "@njit(cache=True, fastmath={'contract'})"
+
+
+def _forward_row(L, d, r, o, c, bw, j, ind):
+    """Row j of the forward sweep of one chain; c = names of the pending corrections."""
+    out = [f"{ind}y_{c} = {c}1", f"{ind}{o}[{j}] = y_{c} * {d}[{j}]",
+           f"{ind}{c}1 = ({c}2 + {r}[{j} + 1]) - {L}[{j}, 1] * y_{c}" if bw > 1 else
+           f"{ind}{c}1 = {r}[{j} + 1] - {L}[{j}, 1] * y_{c}"]
+    for k in range(2, bw):
+        out.append(f"{ind}{c}{k} = {c}{k + 1} - {L}[{j}, {k}] * y_{c}")
+    if bw > 1:
+        out.append(f"{ind}{c}{bw} = -{L}[{j}, {bw}] * y_{c}")
+    return out
+
+
+def _back_row(L, o, x, bw, i, ind):
+    out = [f"{ind}s_{x} = {o}[{i}]"]
+    for k in range(bw, 0, -1):
+        out.append(f"{ind}s_{x} = s_{x} - {L}[{i}, {k}] * {x}{k}")
+    out.append(f"{ind}{o}[{i}] = s_{x}")
+    for k in range(bw, 1, -1):
+        out.append(f"{ind}{x}{k} = {x}{k - 1}")
+    out.append(f"{ind}{x}1 = s_{x}")
+    return out
+
+
+def _zeros(names):
+    return ", ".join(names) + " = " + ", ".join(["0.0"] * len(names))
 
 
 def solve_src(bw: int) -> str:
     c = [f"c{k}" for k in range(1, bw + 1)]
     x = [f"x{k}" for k in range(1, bw + 1)]
-    L = []
-    L.append("@njit(cache=True, fastmath=True)")
-    L.append(f"def band_solve_{bw}(U, inv_d, rhs, out):")
-    L.append(f'    """(U^T U) x = rhs for half-bandwidth <= {bw} (U padded to {bw + 1} columns)."""')
-    L.append("    n = U.shape[0]")
-    L.append("    " + ", ".join(c) + " = " + ", ".join(["0.0"] * bw))
-    L.append("    for j in range(n):")
-    L.append("        y = (rhs[j] + c1) * inv_d[j]")
-    L.append("        out[j] = y")
-    for k in range(1, bw):
-        L.append(f"        c{k} = c{k + 1} - U[j, {k}] * y")
-    L.append(f"        c{bw} = -U[j, {bw}] * y")
-    L.append("    " + ", ".join(x) + " = " + ", ".join(["0.0"] * bw))
-    L.append("    for i in range(n - 1, -1, -1):")
-    terms = " + ".join(f"U[i, {k}] * x{k}" for k in range(1, bw + 1))
-    L.append(f"        xi = (out[i] - ({terms})) * inv_d[i]")
-    L.append("        out[i] = xi")
-    for k in range(bw, 1, -1):
-        L.append(f"        x{k} = x{k - 1}")
-    L.append("        x1 = xi")
+    L = [FLAGS, f"def band_solve_{bw}(L, d, rhs, out):",
+         f'    """(L D L^T) x = rhs for half-bandwidth <= {bw} (L padded to {bw + 1} columns)."""',
+         "    n = L.shape[0]", "    if n == 0:", "        return",
+         "    " + _zeros(c), "    c1 = rhs[0]", "    for j in range(n - 1):"]
+    L += _forward_row("L", "d", "rhs", "out", "c", bw, "j", " " * 8)
+    L += ["    out[n - 1] = c1 * d[n - 1]", "    " + _zeros(x), "    for i in range(n - 1, -1, -1):"]
+    L += _back_row("L", "out", "x", bw, "i", " " * 8)
     return "\n".join(L) + "\n"
 
 
 def solve2_src(bw: int) -> str:
     """Two independent banded solves (blocks 1 and 3 of a separator partition) interleaved row by
     row, so that the two dependency chains overlap."""
-    c = [f"c{k}" for k in range(1, bw + 1)]
-    d = [f"d{k}" for k in range(1, bw + 1)]
-    x = [f"x{k}" for k in range(1, bw + 1)]
-    z = [f"z{k}" for k in range(1, bw + 1)]
-    L = []
-    L.append("@njit(cache=True, fastmath=True)")
-    L.append(f"def band_solve2_{bw}(U1, inv1, r1, o1, U3, inv3, r3, o3):")
-    L.append(f'    """Solve (U1^T U1) o1 = r1 and (U3^T U3) o3 = r3 together (half-bandwidth <= {bw});')
-    L.append('    block 3 may have one row more than block 1."""')
-    L.append("    n1 = U1.shape[0]")
-    L.append("    n3 = U3.shape[0]")
-    L.append("    " + ", ".join(c + d) + " = " + ", ".join(["0.0"] * (2 * bw)))
-    L.append("    for j in range(n1):")
-    L.append("        y = (r1[j] + c1) * inv1[j]")
-    L.append("        w = (r3[j] + d1) * inv3[j]")
-    L.append("        o1[j] = y")
-    L.append("        o3[j] = w")
-    for k in range(1, bw):
-        L.append(f"        c{k} = c{k + 1} - U1[j, {k}] * y")
-        L.append(f"        d{k} = d{k + 1} - U3[j, {k}] * w")
-    L.append(f"        c{bw} = -U1[j, {bw}] * y")
-    L.append(f"        d{bw} = -U3[j, {bw}] * w")
-    L.append("    for j in range(n1, n3):")
-    L.append("        o3[j] = (r3[j] + d1) * inv3[j]")
-    L.append("        w = o3[j]")
-    for k in range(1, bw):
-        L.append(f"        d{k} = d{k + 1} - U3[j, {k}] * w")
-    L.append(f"        d{bw} = -U3[j, {bw}] * w")
-    L.append("    " + ", ".join(x + z) + " = " + ", ".join(["0.0"] * (2 * bw)))
-    L.append("    for i in range(n3 - 1, n1 - 1, -1):")
-    terms3 = " + ".join(f"U3[i, {k}] * z{k}" for k in range(1, bw + 1))
-    L.append(f"        zi = (o3[i] - ({terms3})) * inv3[i]")
-    L.append("        o3[i] = zi")
-    for k in range(bw, 1, -1):
-        L.append(f"        z{k} = z{k - 1}")
-    L.append("        z1 = zi")
-    L.append("    for i in range(n1 - 1, -1, -1):")
-    terms1 = " + ".join(f"U1[i, {k}] * x{k}" for k in range(1, bw + 1))
-    L.append(f"        xi = (o1[i] - ({terms1})) * inv1[i]")
-    L.append(f"        zi = (o3[i] - ({terms3})) * inv3[i]")
-    L.append("        o1[i] = xi")
-    L.append("        o3[i] = zi")
-    for k in range(bw, 1, -1):
-        L.append(f"        x{k} = x{k - 1}")
-        L.append(f"        z{k} = z{k - 1}")
-    L.append("        x1 = xi")
-    L.append("        z1 = zi")
+    c = [f"c{k}" for k in range(1, bw + 1)] + [f"e{k}" for k in range(1, bw + 1)]
+    x = [f"x{k}" for k in range(1, bw + 1)] + [f"z{k}" for k in range(1, bw + 1)]
+    L = [FLAGS, f"def band_solve2_{bw}(L1, d1, r1, o1, L3, d3, r3, o3):",
+         f'    """Solve (L1 D1 L1^T) o1 = r1 and (L3 D3 L3^T) o3 = r3 together (half-bandwidth <= {bw});',
+         '    block 3 has as many rows as block 1 or one more, block 1 at least one."""',
+         "    n1 = L1.shape[0]", "    n3 = L3.shape[0]", "    " + _zeros(c),
+         "    c1 = r1[0]", "    e1 = r3[0]", "    for j in range(n1 - 1):"]
+    a = _forward_row("L1", "d1", "r1", "o1", "c", bw, "j", " " * 8)
+    b = _forward_row("L3", "d3", "r3", "o3", "e", bw, "j", " " * 8)
+    L += [ln for pair in zip(a, b) for ln in pair]
+    L += ["    o1[n1 - 1] = c1 * d1[n1 - 1]", "    for j in range(n1 - 1, n3 - 1):"]
+    L += _forward_row("L3", "d3", "r3", "o3", "e", bw, "j", " " * 8)
+    L += ["    o3[n3 - 1] = e1 * d3[n3 - 1]", "    " + _zeros(x),
+          "    for i in range(n3 - 1, n1 - 1, -1):"]
+    L += _back_row("L3", "o3", "z", bw, "i", " " * 8)
+    L += ["    for i in range(n1 - 1, -1, -1):"]
+    a = _back_row("L1", "o1", "x", bw, "i", " " * 8)
+    b = _back_row("L3", "o3", "z", bw, "i", " " * 8)
+    L += [ln for pair in zip(a, b) for ln in pair]
     return "\n".join(L) + "\n"
 
 
 def main():
-    head = ('"""Banded Cholesky solves unrolled for fixed bandwidths (GENERATED by\n'
-            'tools/gen_banded_unrolled.py - do not edit). The band of pending corrections (forward)\n'
-            'and of known unknowns (back) lives in local variables, so each row costs one short\n'
-            'dependency chain instead of a chain through memory. Rows of U beyond the matrix band\n'
-            'must be zero-padded (fstcheck.solve.time.banded.factor_rows(..., width=...))."""\n'
+    head = ('"""Banded LDL^T solves unrolled for fixed bandwidths (GENERATED by\n'
+            'tools/gen_banded_unrolled.py - do not edit; the storage and the order of the\n'
+            'operations are explained there). Rows of L beyond the matrix band must be zero-padded\n'
+            '(fstcheck.solve.time.banded.factor_rows)."""\n'
             "from numba import njit\n\n\n")
     body = "\n\n".join([solve_src(bw) for bw in WIDTHS] + [solve2_src(bw) for bw in WIDTHS])
     out = Path(__file__).resolve().parents[1] / "fstcheck" / "solve" / "time" / "banded_unrolled.py"

@@ -4,7 +4,9 @@ scipy's LAPACK upper storage ``ab[bw + i - j, j] = A[i, j]`` is converted once t
 forms whose inner loops are contiguous (the kernels run ~10^4 times per simulated second):
 
 * ``full rows``  F[i, k] = A[i, i - bw + k], k = 0..2bw (zero outside the matrix) for products;
-* ``factor rows`` U[i, k] = U_chol[i, i + k], k = 0..bw, with A = U^T U, and 1/U[i, i].
+* ``factor rows`` L[i, k] = L[i + k, i], k = 1..bw, of A = L D L^T with L unit lower
+  triangular (column 0 holds 1), and 1/D[i] (Golub & Van Loan, *Matrix Computations*, 4th ed.,
+  §4.3.6, banded LDL^T).
 """
 from __future__ import annotations
 
@@ -45,59 +47,62 @@ def padded_width(bw: int) -> int:
 
 
 def factor_rows(A: sp.spmatrix, bw: int, pad: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """Banded Cholesky A = U^T U (LAPACK dpbtrf via scipy) -> (U rows (n, w+1), 1/diag).
+    """Banded factor A = L D L^T (from LAPACK dpbtrf's A = U^T U via scipy: L = U^T diag(U)^-1,
+    D = diag(U)^2) -> (L rows (n, w+1), 1/D), see the module docstring.
 
     With ``pad`` the rows are zero-padded to the width of an unrolled solver (w >= bw).
     """
     cb = sla.cholesky_banded(to_upper_band(A, bw), lower=False)
     n = A.shape[0]
-    U = np.zeros((n, (padded_width(bw) if pad else bw) + 1))
-    for k in range(bw + 1):
-        # U[i, i+k] = cb[bw - k, i + k]
-        U[: n - k, k] = cb[bw - k, k:]
-    return U, 1.0 / U[:, 0].copy()
+    L = np.zeros((n, (padded_width(bw) if pad else bw) + 1))
+    diag = cb[bw].copy()
+    for k in range(min(bw, n - 1) + 1):
+        # U[i, i+k] = cb[bw - k, i + k]; L[i + k, i] = U[i, i + k] / U[i, i]
+        L[: n - k, k] = cb[bw - k, k:] / diag[: n - k]
+    return L, 1.0 / (diag * diag)
 
 
 @njit(cache=True)
-def band_solve(U, inv_d, rhs, out):
-    """Solve (U^T U) x = rhs with the factor rows of :func:`factor_rows`; x -> ``out``.
+def band_solve(L, inv_d, rhs, out):
+    """Solve (L D L^T) x = rhs with the factor rows (L, inv_d = 1/D) of :func:`factor_rows`;
+    x -> ``out``.
 
     Dispatches to the unrolled solvers for the padded widths, else the generic loop.
     """
-    w = U.shape[1]
+    w = L.shape[1]
     if w == 5:
-        band_solve_4(U, inv_d, rhs, out)
+        band_solve_4(L, inv_d, rhs, out)
     elif w == 9:
-        band_solve_8(U, inv_d, rhs, out)
+        band_solve_8(L, inv_d, rhs, out)
     elif w == 13:
-        band_solve_12(U, inv_d, rhs, out)
+        band_solve_12(L, inv_d, rhs, out)
     else:
-        band_solve_generic(U, inv_d, rhs, out)
+        band_solve_generic(L, inv_d, rhs, out)
 
 
-@njit(cache=True, fastmath=True)
-def band_solve_generic(U, inv_d, rhs, out):
-    """Solve (U^T U) x = rhs with the factor rows of :func:`factor_rows`; x -> ``out``.
+@njit(cache=True)
+def band_solve_generic(L, inv_d, rhs, out):
+    """Solve (L D L^T) x = rhs with the factor rows of :func:`factor_rows`; x -> ``out``.
 
     Forward substitution in column (axpy) form, back substitution in row (dot) form: both inner
     loops run over contiguous memory.
     """
-    n, w = U.shape
+    n, w = L.shape
     bw = w - 1
     for i in range(n):
         out[i] = rhs[i]
     for j in range(n):
-        y = out[j] * inv_d[j]
-        out[j] = y
+        y = out[j]
         k1 = bw if j + bw < n else n - 1 - j
         for k in range(1, k1 + 1):
-            out[j + k] -= U[j, k] * y
+            out[j + k] -= L[j, k] * y
+        out[j] = y * inv_d[j]
     for i in range(n - 1, -1, -1):
         s = out[i]
         k1 = bw if i + bw < n else n - 1 - i
         for k in range(1, k1 + 1):
-            s -= U[i, k] * out[i + k]
-        out[i] = s * inv_d[i]
+            s -= L[i, k] * out[i + k]
+        out[i] = s
 
 
 @njit(cache=True, fastmath=True)
@@ -120,7 +125,7 @@ def split_factor(A: sp.spmatrix, bw: int):
     blocks that are solved as two interleaved (independent) dependency chains.
 
     Partition [1 | 2 | 3] with block 2 = rows n1..n1+bw-1 (A13 = 0 by the bandwidth); returns the
-    tuple (U1, inv1, U3, inv3, B1, B3, Sinv, W1, lo1, W3, hi3) with B1 = A21 (last bw columns of
+    tuple (L1, inv1, L3, inv3, B1, B3, Sinv, W1, lo1, W3, hi3) with B1 = A21 (last bw columns of
     block 1), B3 = A23 (first bw columns of block 3), S = A22 - A21 A11^-1 A12 - A23 A33^-1 A32,
     W1 = A11^-1 A12, W3 = A33^-1 A32 (kept only where they exceed 1e-16 of their peak: they decay
     away from the separator). Solving: y1 = A11^-1 r1, y3 = A33^-1 r3, x2 = S^-1 (r2 - A21 y1 -
@@ -130,16 +135,18 @@ def split_factor(A: sp.spmatrix, bw: int):
     n = A.shape[0]
     s = bw
     n1 = (n - s) // 2
+    if n1 < s:
+        raise ValueError(f"split_factor needs n >= 3 bw ({n} rows, bandwidth {bw})")
     i2 = slice(n1, n1 + s)
     A11 = A[:n1, :n1]; A33 = A[n1 + s:, n1 + s:]
-    U1, inv1 = factor_rows(A11, bw)
-    U3, inv3 = factor_rows(A33, bw)
+    L1, inv1 = factor_rows(A11, bw)
+    L3, inv3 = factor_rows(A33, bw)
     A12 = A[:n1, i2].toarray(); A32 = A[n1 + s:, i2].toarray()
     W1 = np.zeros((n1, s)); W3 = np.zeros((n - n1 - s, s))
     col = np.zeros(n1); col3 = np.zeros(n - n1 - s)
     for k in range(s):
-        band_solve(U1, inv1, np.ascontiguousarray(A12[:, k]), col); W1[:, k] = col
-        band_solve(U3, inv3, np.ascontiguousarray(A32[:, k]), col3); W3[:, k] = col3
+        band_solve(L1, inv1, np.ascontiguousarray(A12[:, k]), col); W1[:, k] = col
+        band_solve(L3, inv3, np.ascontiguousarray(A32[:, k]), col3); W3[:, k] = col3
     S = A[i2, i2].toarray() - A12.T @ W1 - A32.T @ W3
     B1 = A12.T[:, n1 - s:].copy()
     B3 = A32.T[:, :s].copy()
@@ -148,27 +155,27 @@ def split_factor(A: sp.spmatrix, bw: int):
     big3 = np.nonzero(np.abs(W3).max(axis=1) > tol)[0]
     lo1 = int(big1.min()) if big1.size else n1
     hi3 = int(big3.max()) + 1 if big3.size else 0
-    return (U1, inv1, U3, inv3, B1, B3, np.linalg.inv(S), W1, lo1, W3, hi3)
+    return (L1, inv1, L3, inv3, B1, B3, np.linalg.inv(S), W1, lo1, W3, hi3)
 
 
 @njit(cache=True, fastmath=True)
-def split_solve(U1, inv1, U3, inv3, B1, B3, Sinv, W1, lo1, W3, hi3, rhs, out):
-    """Solve A x = rhs with the :func:`split_factor` arrays; x -> ``out``."""
-    n1 = U1.shape[0]
+def split_solve(L1, inv1, L3, inv3, B1, B3, Sinv, W1, lo1, W3, hi3, rhs, out, t):
+    """Solve A x = rhs with the :func:`split_factor` arrays; x -> ``out``; ``t``: work array
+    of the separator's size (B1.shape[0])."""
+    n1 = L1.shape[0]
     s = B1.shape[0]
     o1 = out[:n1]; o3 = out[n1 + s:]
     r1 = rhs[:n1]; r3 = rhs[n1 + s:]
-    w = U1.shape[1]
+    w = L1.shape[1]
     if w == 5:
-        band_solve2_4(U1, inv1, r1, o1, U3, inv3, r3, o3)
+        band_solve2_4(L1, inv1, r1, o1, L3, inv3, r3, o3)
     elif w == 9:
-        band_solve2_8(U1, inv1, r1, o1, U3, inv3, r3, o3)
+        band_solve2_8(L1, inv1, r1, o1, L3, inv3, r3, o3)
     elif w == 13:
-        band_solve2_12(U1, inv1, r1, o1, U3, inv3, r3, o3)
+        band_solve2_12(L1, inv1, r1, o1, L3, inv3, r3, o3)
     else:
-        band_solve(U1, inv1, r1, o1)
-        band_solve(U3, inv3, r3, o3)
-    t = np.empty(s)
+        band_solve(L1, inv1, r1, o1)
+        band_solve(L3, inv3, r3, o3)
     for i in range(s):
         v = rhs[n1 + i]
         for k in range(s):

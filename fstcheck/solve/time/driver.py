@@ -344,7 +344,8 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     n_eval = int(round(distance / (speed * dt)))
     n_steps = n_lead + n_eval
     nw = len(wx0)
-    P_hist = np.zeros((nw, n_eval)); qdd_hist = np.zeros((vehicle.n_dofs, n_eval))
+    # histories time-major while recording (one contiguous row per step), transposed afterwards
+    P_hist = np.zeros((n_eval, nw)); qdd_hist = np.zeros((n_eval, vehicle.n_dofs))
     # element groups record only their largest force per step (plus one full history each, the
     # element nearest the zone centre); other sensors record full histories
     gkeys = [k for k, ids in groups.items() if ids]
@@ -357,8 +358,8 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
         s_group[ids] = g
         keep.append(ids[int(np.argmin([abs(S.pos[i] - xc) for i in ids]))])
     s_row[keep] = np.arange(len(keep))
-    s_hist = np.zeros((len(keep), n_eval))
-    g_hist = np.zeros((len(gkeys), n_eval))
+    s_hist = np.zeros((n_eval, len(keep)))
+    g_hist = np.zeros((n_eval, len(gkeys)))
     ms_hist = np.zeros(n_eval)
     if track.slab_nodes:
         sn_x = np.concatenate([x for x, _ in track.slab_nodes]).astype(float)
@@ -391,6 +392,7 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
         raise ComputationError(
             f"the time integration diverged at t = {t_fail:.4f} s (non-finite or runaway wheel force); "
             f"reduce run.time_step (now {dt:.2e} s) or check stiffness/mass values")
+    P_hist, qdd_hist, s_hist, g_hist = (np.ascontiguousarray(x.T) for x in (P_hist, qdd_hist, s_hist, g_hist))
     if not (np.all(np.isfinite(P_hist)) and np.all(np.isfinite(s_hist)) and np.all(np.isfinite(qdd_hist))
             and np.all(np.isfinite(g_hist)) and np.all(np.isfinite(ms_hist))):
         raise ComputationError("non-finite values in the results; reduce run.time_step")

@@ -36,10 +36,14 @@ def _hertz(delta, kind, G, klin, p0, d0):
 
 
 @njit(cache=True)
-def _solve_small(A, b):
-    """Gaussian elimination with partial pivoting, in place on copies; returns x."""
+def _solve_small(A, b, M, x):
+    """x = A^-1 b by Gaussian elimination with partial pivoting on the work copies M (of A) and
+    x (of b); A and b are left unchanged."""
     n = b.shape[0]
-    M = A.copy(); x = b.copy()
+    for i in range(n):
+        x[i] = b[i]
+        for j in range(n):
+            M[i, j] = A[i, j]
     for k in range(n):
         p = k
         for i in range(k + 1, n):
@@ -59,7 +63,6 @@ def _solve_small(A, b):
         for j in range(i + 1, n):
             s -= M[i, j] * x[j]
         x[i] = s / M[i, i]
-    return x
 
 
 @njit(cache=True)
@@ -103,6 +106,8 @@ def run_kernel(method, dt, n_steps, rec_start,
         P[j] = p0
     qdd_prev = qdd.copy()
     A = np.zeros((nw, nw)); J = np.zeros((nw, nw)); F = np.zeros(nw)
+    Jw = np.zeros((nw, nw)); dP = np.zeros(nw)
+    sep = np.zeros(SF[4].shape[0])  # work array of split_solve
     base = np.zeros(nw); zr_star = np.zeros(nw)
     if method == 1:
         V = np.zeros((nw, nw))
@@ -152,7 +157,7 @@ def run_kernel(method, dt, n_steps, rec_start,
         # ---------------- track predictor u* (no contact forces); y1, y2 were formed with the
         # last state update
         band_coo_matvec(Mb, y1, c_row, c_col, c_val, y2, r)
-        split_solve(SF[0], SF[1], SF[2], SF[3], SF[4], SF[5], SF[6], SF[7], SF[8], SF[9], SF[10], r, us)
+        split_solve(SF[0], SF[1], SF[2], SF[3], SF[4], SF[5], SF[6], SF[7], SF[8], SF[9], SF[10], r, us, sep)
         # ---------------- wheel positions, shape functions, cached flexibility columns
         for j in range(nw):
             x = wheel_x0[j] + speed * t1 - x_origin
@@ -179,7 +184,7 @@ def run_kernel(method, dt, n_steps, rec_start,
                 for m in range(m0, 4):
                     unit[dofs[j, m]] = 1.0
                     split_solve(SF[0], SF[1], SF[2], SF[3], SF[4], SF[5], SF[6], SF[7], SF[8], SF[9], SF[10],
-                                unit, col)
+                                unit, col, sep)
                     unit[dofs[j, m]] = 0.0
                     # the columns decay exponentially away from the wheel: keep the range where
                     # they exceed 1e-16 of their peak (measured: +-6 m on the seed 002 FST)
@@ -258,7 +263,7 @@ def run_kernel(method, dt, n_steps, rec_start,
                 for k in range(nw):
                     J[j, k] = hder * A[j, k]
                 J[j, j] += 1.0
-            dP = _solve_small(J, F)
+            _solve_small(J, F, Jw, dP)
             err = 0.0
             for j in range(nw):
                 P[j] += dP[j]
@@ -272,12 +277,14 @@ def run_kernel(method, dt, n_steps, rec_start,
             if P[j] <= 0.0:
                 loss[j] += 1
         # ---------------- track corrector
-        for j in range(nw):
-            for m in range(4):
-                c = 4 * j + m
-                w = P[j] * Nsh[j, m]
-                for i in range(c_lo[c], c_hi[c]):
-                    us[i] += w * cache[c, i]
+        for j in range(nw):  # one pass per wheel over the union of its 4 columns' supports
+            c = 4 * j
+            lo = min(min(c_lo[c], c_lo[c + 1]), min(c_lo[c + 2], c_lo[c + 3]))
+            hi = max(max(c_hi[c], c_hi[c + 1]), max(c_hi[c + 2], c_hi[c + 3]))
+            w0 = P[j] * Nsh[j, 0]; w1 = P[j] * Nsh[j, 1]; w2 = P[j] * Nsh[j, 2]; w3 = P[j] * Nsh[j, 3]
+            k0 = cache[c]; k1 = cache[c + 1]; k2 = cache[c + 2]; k3 = cache[c + 3]
+            for i in range(lo, hi):
+                us[i] += w0 * k0[i] + w1 * k1[i] + w2 * k2[i] + w3 * k3[i]
         for i in range(n):
             un = us[i]
             an = a0 * (un - u[i]) - a2 * v[i] - a[i]
@@ -328,9 +335,9 @@ def run_kernel(method, dt, n_steps, rec_start,
         if step >= rec_start:
             ir = step - rec_start
             for j in range(nw):
-                P_hist[j, ir] = P[j]
+                P_hist[ir, j] = P[j]
             for i in range(nv):
-                qdd_hist[i, ir] = qdd[i]
+                qdd_hist[ir, i] = qdd[i]
             # slab acceleration in the cross-section of the leading wheel (moving point; zero
             # over a joint gap) - the quantity the pseudo-excitation method gives
             if sn_x.shape[0] > 1:
@@ -343,8 +350,8 @@ def run_kernel(method, dt, n_steps, rec_start,
                     val = (Nsh[0, 0] * a[sn_w[k]] + Nsh[0, 1] * a[sn_w[k] + 1]
                            + Nsh[0, 2] * a[sn_w[k + 1]] + Nsh[0, 3] * a[sn_w[k + 1] + 1])
                 ms_hist[ir] = val
-            for g in range(g_hist.shape[0]):
-                g_hist[g, ir] = -1e300
+            for g in range(g_hist.shape[1]):
+                g_hist[ir, g] = -1e300
             for si in range(ns):
                 s = 0.0
                 for p in range(s_ptr[si], s_ptr[si + 1]):
@@ -352,8 +359,8 @@ def run_kernel(method, dt, n_steps, rec_start,
                     if d >= 0 and d < n:  # outside the window: track at rest (ahead) / left (behind)
                         s += s_cu[p] * u[d] + s_cv[p] * v[d] + s_ca[p] * a[d]
                 if s_row[si] >= 0:
-                    s_hist[s_row[si], ir] = s
+                    s_hist[ir, s_row[si]] = s
                 g = s_group[si]
-                if g >= 0 and s > g_hist[g, ir]:
-                    g_hist[g, ir] = s
+                if g >= 0 and s > g_hist[ir, g]:
+                    g_hist[ir, g] = s
     status[0] = 0; status[1] = n_steps
