@@ -1,6 +1,6 @@
 """Banded LDL^T kernels of the time-domain solver (fstcheck.solve.time.banded) against dense
 numpy solves: the unrolled widths 4/8/12, the generic loop, the split (separator) solve.
-Reference: numpy.linalg.solve (LAPACK dgesv); tolerance 1e-10 relative (round-off of
+Reference: numpy.linalg.solve (LAPACK dgesv); tolerance 1e-12 relative (round-off of
 well-conditioned SPD band matrices, condition number < 1e4 here)."""
 import numpy as np
 import pytest
@@ -29,11 +29,11 @@ def test_band_solve_matches_dense(n, bw):
     x = np.zeros(n)
     band_solve(L, d, b, x)
     ref = np.linalg.solve(A, b)
-    assert np.abs(x - ref).max() <= 1e-10 * np.abs(ref).max()
+    assert np.abs(x - ref).max() <= 1e-12 * np.abs(ref).max()
     Lg, dg = factor_rows(S, bw, pad=False)
     xg = np.zeros(n)
     band_solve_generic(Lg, dg, b, xg)
-    assert np.abs(xg - ref).max() <= 1e-10 * np.abs(ref).max()
+    assert np.abs(xg - ref).max() <= 1e-12 * np.abs(ref).max()
 
 
 @pytest.mark.parametrize("bw", [3, 7, 8, 12, 14])
@@ -45,7 +45,7 @@ def test_split_solve_matches_dense(n, bw):
     x = np.zeros(n)
     split_solve(*SF, b, x, np.zeros(SF[4].shape[0]))
     ref = np.linalg.solve(A, b)
-    assert np.abs(x - ref).max() <= 1e-10 * np.abs(ref).max()
+    assert np.abs(x - ref).max() <= 1e-12 * np.abs(ref).max()
 
 
 def test_band_matvec_matches_sparse():
@@ -53,9 +53,11 @@ def test_band_matvec_matches_sparse():
     B = sp.random(50, 50, density=0.02, random_state=4, format="coo")
     x = np.random.default_rng(5).normal(size=50); y = np.random.default_rng(6).normal(size=50)
     xp = np.zeros(50 + 10); xp[5:55] = x
+    z = np.random.default_rng(7).normal(size=50)
     out = np.zeros(50)
-    band_coo_matvec(full_rows(S, 5), xp, B.row.astype(np.int64), B.col.astype(np.int64), B.data, y, out)
-    ref = A @ x + B @ y
+    band_coo_matvec(full_rows(S, 5), xp, B.row.astype(np.int64), B.col.astype(np.int64), B.data,
+                    0.7, z, y, out)
+    ref = A @ x + B @ (0.7 * z + y)
     assert np.abs(out - ref).max() <= 1e-12 * np.abs(ref).max()
 
 

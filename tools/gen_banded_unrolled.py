@@ -1,8 +1,8 @@
 """Generate fstcheck/solve/time/banded_unrolled.py: banded LDL^T solves with the band held in
 local variables (registers) for fixed bandwidths. Run: python tools/gen_banded_unrolled.py
 
-Storage (fstcheck.solve.time.banded.factor_rows): L[i, k] = L_chol[i + k, i] for k = 1..w (unit
-lower factor, A = L D L^T, row i of L^T), d[i] = 1/D[i]. Each row's dependency chain is one
+Storage (fstcheck.solve.time.banded.factor_rows): L[i, k - 1] = L_chol[i + k, i] for k = 1..w
+(unit lower factor, A = L D L^T, row i of L^T without its unit diagonal), d[i] = 1/D[i]. Each row's dependency chain is one
 fused multiply-add in both sweeps: forward, the right-hand side of row j+1 is added to the
 pending correction before the row-j unknown is known; back, the terms are accumulated from the
 farthest known unknown to the nearest, so only the last multiply-add waits for the previous row.
@@ -18,19 +18,19 @@ FLAGS = "@njit(cache=True, fastmath={'contract'})"
 def _forward_row(L, d, r, o, c, bw, j, ind):
     """Row j of the forward sweep of one chain; c = names of the pending corrections."""
     out = [f"{ind}y_{c} = {c}1", f"{ind}{o}[{j}] = y_{c} * {d}[{j}]",
-           f"{ind}{c}1 = ({c}2 + {r}[{j} + 1]) - {L}[{j}, 1] * y_{c}" if bw > 1 else
-           f"{ind}{c}1 = {r}[{j} + 1] - {L}[{j}, 1] * y_{c}"]
+           f"{ind}{c}1 = ({c}2 + {r}[{j} + 1]) - {L}[{j}, 0] * y_{c}" if bw > 1 else
+           f"{ind}{c}1 = {r}[{j} + 1] - {L}[{j}, 0] * y_{c}"]
     for k in range(2, bw):
-        out.append(f"{ind}{c}{k} = {c}{k + 1} - {L}[{j}, {k}] * y_{c}")
+        out.append(f"{ind}{c}{k} = {c}{k + 1} - {L}[{j}, {k - 1}] * y_{c}")
     if bw > 1:
-        out.append(f"{ind}{c}{bw} = -{L}[{j}, {bw}] * y_{c}")
+        out.append(f"{ind}{c}{bw} = -{L}[{j}, {bw - 1}] * y_{c}")
     return out
 
 
 def _back_row(L, o, x, bw, i, ind):
     out = [f"{ind}s_{x} = {o}[{i}]"]
     for k in range(bw, 0, -1):
-        out.append(f"{ind}s_{x} = s_{x} - {L}[{i}, {k}] * {x}{k}")
+        out.append(f"{ind}s_{x} = s_{x} - {L}[{i}, {k - 1}] * {x}{k}")
     out.append(f"{ind}{o}[{i}] = s_{x}")
     for k in range(bw, 1, -1):
         out.append(f"{ind}{x}{k} = {x}{k - 1}")
@@ -46,7 +46,7 @@ def solve_src(bw: int) -> str:
     c = [f"c{k}" for k in range(1, bw + 1)]
     x = [f"x{k}" for k in range(1, bw + 1)]
     L = [FLAGS, f"def band_solve_{bw}(L, d, rhs, out):",
-         f'    """(L D L^T) x = rhs for half-bandwidth <= {bw} (L padded to {bw + 1} columns)."""',
+         f'    """(L D L^T) x = rhs for half-bandwidth <= {bw} (L padded to {bw} columns)."""',
          "    n = L.shape[0]", "    if n == 0:", "        return",
          "    " + _zeros(c), "    c1 = rhs[0]", "    for j in range(n - 1):"]
     L += _forward_row("L", "d", "rhs", "out", "c", bw, "j", " " * 8)

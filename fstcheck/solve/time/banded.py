@@ -4,8 +4,8 @@ scipy's LAPACK upper storage ``ab[bw + i - j, j] = A[i, j]`` is converted once t
 forms whose inner loops are contiguous (the kernels run ~10^4 times per simulated second):
 
 * ``full rows``  F[i, k] = A[i, i - bw + k], k = 0..2bw (zero outside the matrix) for products;
-* ``factor rows`` L[i, k] = L[i + k, i], k = 1..bw, of A = L D L^T with L unit lower
-  triangular (column 0 holds 1), and 1/D[i] (Golub & Van Loan, *Matrix Computations*, 4th ed.,
+* ``factor rows`` L[i, k - 1] = L[i + k, i], k = 1..bw, of A = L D L^T with L unit lower
+  triangular (its unit diagonal not stored), and 1/D[i] (Golub & Van Loan, *Matrix Computations*, 4th ed.,
   §4.3.6, banded LDL^T).
 """
 from __future__ import annotations
@@ -54,11 +54,11 @@ def factor_rows(A: sp.spmatrix, bw: int, pad: bool = True) -> tuple[np.ndarray, 
     """
     cb = sla.cholesky_banded(to_upper_band(A, bw), lower=False)
     n = A.shape[0]
-    L = np.zeros((n, (padded_width(bw) if pad else bw) + 1))
+    L = np.zeros((n, max(padded_width(bw) if pad else bw, 1)))
     diag = cb[bw].copy()
-    for k in range(min(bw, n - 1) + 1):
+    for k in range(1, min(bw, n - 1) + 1):
         # U[i, i+k] = cb[bw - k, i + k]; L[i + k, i] = U[i, i + k] / U[i, i]
-        L[: n - k, k] = cb[bw - k, k:] / diag[: n - k]
+        L[: n - k, k - 1] = cb[bw - k, k:] / diag[: n - k]
     return L, 1.0 / (diag * diag)
 
 
@@ -70,11 +70,11 @@ def band_solve(L, inv_d, rhs, out):
     Dispatches to the unrolled solvers for the padded widths, else the generic loop.
     """
     w = L.shape[1]
-    if w == 5:
+    if w == 4:
         band_solve_4(L, inv_d, rhs, out)
-    elif w == 9:
+    elif w == 8:
         band_solve_8(L, inv_d, rhs, out)
-    elif w == 13:
+    elif w == 12:
         band_solve_12(L, inv_d, rhs, out)
     else:
         band_solve_generic(L, inv_d, rhs, out)
@@ -87,37 +87,37 @@ def band_solve_generic(L, inv_d, rhs, out):
     Forward substitution in column (axpy) form, back substitution in row (dot) form: both inner
     loops run over contiguous memory.
     """
-    n, w = L.shape
-    bw = w - 1
+    n, bw = L.shape
     for i in range(n):
         out[i] = rhs[i]
     for j in range(n):
         y = out[j]
         k1 = bw if j + bw < n else n - 1 - j
         for k in range(1, k1 + 1):
-            out[j + k] -= L[j, k] * y
+            out[j + k] -= L[j, k - 1] * y
         out[j] = y * inv_d[j]
     for i in range(n - 1, -1, -1):
         s = out[i]
         k1 = bw if i + bw < n else n - 1 - i
         for k in range(1, k1 + 1):
-            s -= L[i, k] * out[i + k]
+            s -= L[i, k - 1] * out[i + k]
         out[i] = s
 
 
 @njit(cache=True, fastmath=True)
-def band_coo_matvec(A, xp, b_row, b_col, b_val, y, out):
-    """out = A x + B y: A in :func:`full_rows` storage with ``xp`` = x padded by bw zeros on both
-    ends; B (sparse: the damping of the discrete elements, < 1 entry per row) as COO arrays,
-    applied in a separate pass (a per-row CSR loop costs more than B's few entries)."""
+def band_coo_matvec(A, xp, b_row, b_col, b_val, s, z, y, out):
+    """out = A x + B (s z + y): A in :func:`full_rows` storage with ``xp`` = x padded by bw zeros
+    on both ends; B (sparse: the damping of the discrete elements, < 1 entry per row) as COO
+    arrays, applied in a separate pass (a per-row CSR loop costs more than B's few entries)."""
     n, w = A.shape
     for i in range(n):
-        s = 0.0
+        acc = 0.0
         for k in range(w):
-            s += A[i, k] * xp[i + k]
-        out[i] = s
+            acc += A[i, k] * xp[i + k]
+        out[i] = acc
     for p in range(b_row.shape[0]):
-        out[b_row[p]] += b_val[p] * y[b_col[p]]
+        c = b_col[p]
+        out[b_row[p]] += b_val[p] * (s * z[c] + y[c])
 
 
 def split_factor(A: sp.spmatrix, bw: int):
@@ -167,11 +167,11 @@ def split_solve(L1, inv1, L3, inv3, B1, B3, Sinv, W1, lo1, W3, hi3, rhs, out, t)
     o1 = out[:n1]; o3 = out[n1 + s:]
     r1 = rhs[:n1]; r3 = rhs[n1 + s:]
     w = L1.shape[1]
-    if w == 5:
+    if w == 4:
         band_solve2_4(L1, inv1, r1, o1, L3, inv3, r3, o3)
-    elif w == 9:
+    elif w == 8:
         band_solve2_8(L1, inv1, r1, o1, L3, inv3, r3, o3)
-    elif w == 13:
+    elif w == 12:
         band_solve2_12(L1, inv1, r1, o1, L3, inv3, r3, o3)
     else:
         band_solve(L1, inv1, r1, o1)

@@ -99,7 +99,7 @@ def run_kernel(method, dt, n_steps, rec_start,
     Nsh = np.zeros((nw, 4))
     dofs = np.zeros((nw, 4), np.int64)
     bwm = (Mb.shape[1] - 1) // 2
-    y1 = np.zeros(n + 2 * bwm); y2 = np.zeros(n); r = np.zeros(n); us = np.zeros(n)
+    y1 = np.zeros(n + 2 * bwm); r = np.zeros(n); us = np.zeros(n)
     unit = np.zeros(n)
     P = np.empty(nw)
     for j in range(nw):
@@ -120,7 +120,6 @@ def run_kernel(method, dt, n_steps, rec_start,
     x_origin = 0.0
     for i in range(n):
         y1[bwm + i] = a0 * u[i] + a2 * v[i] + a[i]
-        y2[i] = a1 * u[i] + v[i]
     for step in range(n_steps):
         t1 = (step + 1) * dt
         # ---------------- moving window: drop the rear cell, append a cell at rest in front
@@ -139,7 +138,7 @@ def run_kernel(method, dt, n_steps, rec_start,
             # non-decaying Nyquist oscillation of a): M a = sum N_j P_j - K u - C v
             for i in range(n):
                 y1[bwm + i] = u[i]
-            band_coo_matvec(Kb, y1, c_row, c_col, c_val, v, r)
+            band_coo_matvec(Kb, y1, c_row, c_col, c_val, 0.0, v, v, r)
             for i in range(n):
                 r[i] = -r[i]
                 y1[bwm + i] = 0.0
@@ -153,10 +152,9 @@ def run_kernel(method, dt, n_steps, rec_start,
             band_solve(UM, inv_dM, r, a)
             for i in range(n):
                 y1[bwm + i] = a0 * u[i] + a2 * v[i] + a[i]
-                y2[i] = a1 * u[i] + v[i]
-        # ---------------- track predictor u* (no contact forces); y1, y2 were formed with the
-        # last state update
-        band_coo_matvec(Mb, y1, c_row, c_col, c_val, y2, r)
+        # ---------------- track predictor u* (no contact forces): K_eff u* = M y1 + C (a1 u + v),
+        # y1 = a0 u + a2 v + a formed with the last state update
+        band_coo_matvec(Mb, y1, c_row, c_col, c_val, a1, u, v, r)
         split_solve(SF[0], SF[1], SF[2], SF[3], SF[4], SF[5], SF[6], SF[7], SF[8], SF[9], SF[10], r, us, sep)
         # ---------------- wheel positions, shape functions, cached flexibility columns
         for j in range(nw):
@@ -293,7 +291,6 @@ def run_kernel(method, dt, n_steps, rec_start,
             a[i] = an
             u[i] = un
             y1[bwm + i] = a0 * un + a2 * vn + an  # for the next step's predictor
-            y2[i] = a1 * un + vn
         # ---------------- vehicle corrector
         if method == 0:
             for i in range(nv):
