@@ -217,11 +217,20 @@ def _comfort_index(r: _Run) -> Measured:
 
 # ------------------------------------------------------------------------- track
 def _max_displacement(r: _Run, prefix: str) -> Measured:
+    """Largest downward displacement (mm) over the points; on a viaduct relative to the deck
+    (channels ``deck_rel_<prefix><point>``): the FST limits bound the track's own deformation,
+    the deck's deflection is a bridge check. The absolute value is given in the note."""
     pts = r.points(prefix)
     if not pts:
         return _missing(f"{prefix}<point>")
-    p, value, peak = _governing({k: (float(np.max(z)) * 1000.0,) * 2 for k, z in pts.items()})
-    return Measured(value, peak, POINT_NAMES.get(p, p), "max of z (positive down)")
+    gov = lambda d: _governing({k: (float(np.max(z)) * 1000.0,) * 2 for k, z in d.items()})
+    p, value, peak = gov(pts)
+    rel = r.points("deck_rel_" + prefix)
+    if not rel:
+        return Measured(value, peak, POINT_NAMES.get(p, p), "max of z (positive down)")
+    pr, vr, kr = gov(rel)
+    return Measured(vr, kr, POINT_NAMES.get(pr, pr), "max of z relative to the viaduct deck (positive down)",
+                    note=f"relative to the viaduct deck; absolute {value:.2f} mm with the deck's deflection")
 
 
 def _rms_acceleration(r: _Run, prefix: str, only: tuple[str, ...] | None = None) -> Measured:

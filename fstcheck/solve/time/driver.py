@@ -201,6 +201,17 @@ class _VirtualTrack:
         return out
 
 
+def _deck_below(track: TrackSystem, x: float) -> tuple[list[int], list[float]]:
+    """DOFs and Hermite weights of the viaduct deck's displacement at x (m, model position)."""
+    for pts, dofs in track.bridge_nodes:
+        if pts[0] - 1e-9 <= x <= pts[-1] + 1e-9:
+            e = int(np.clip(np.searchsorted(pts, x) - 1, 0, len(pts) - 2))
+            h = float(pts[e + 1] - pts[e])
+            N = hermite_shape((x - pts[e]) / h, h)
+            return [int(dofs[e]), int(dofs[e]) + 1, int(dofs[e + 1]), int(dofs[e + 1]) + 1], N.tolist()
+    raise ValueError(f"no viaduct span under x = {x:.3f} m")
+
+
 def _define_sensors(track: TrackSystem, zone: tuple[float, float]) -> tuple[_Sensors, dict]:
     """Evaluation points and element groups at absolute positions (see :class:`_VirtualTrack`)."""
     S = _Sensors(track.n_dofs)
@@ -218,16 +229,25 @@ def _define_sensors(track: TrackSystem, zone: tuple[float, float]) -> tuple[_Sen
         offs = dks * track.period if V.periodic else 0.0
         points["mid_slab"] = track.slabs[slab].mean() + offs
         points["slab_joint"] = 0.5 * (track.slabs[slab, 1] + track.slabs[slab + 1, 0]) + offs
+    rel_points: dict[str, tuple[int, float]] = {}  # displacement points: (DOF, x in the model)
     for name, x in points.items():
         d, xn = V.rail_dof(x)
         S.add(f"rail_disp_{name}", "m", xn, [d], cu=[1.0])
         S.add(f"rail_acc_{name}", "m/s^2", xn, [d], ca=[1.0])
+        rel_points[f"rail_disp_{name}"] = (d, xn)
     if slab is not None:
         for name, x in (("mid_slab", track.slabs[slab].mean()), ("slab_end", track.slabs[slab, 1])):
             d = track.slab_node_near(slab, x) + dks * V.nP
             S.add(f"slab_disp_{name}", "m", float(x + offs), [d], cu=[1.0])
+            xs, ds = track.slab_nodes[slab]
+            rel_points[f"slab_disp_{name}"] = (d, float(xs[int(np.argmin(np.abs(ds - d)))]))
             S.add(f"slab_acc_{name}", "m/s^2", float(x + offs), [d], ca=[1.0])
     if track.bridge_nodes:
+        # FST deformation on a viaduct: rail and slab relative to the deck below (the absolute
+        # displacement includes the deck's own deflection, a bridge check, not a track check)
+        for name, (d, xn) in rel_points.items():
+            bd, bc = _deck_below(track, xn)
+            S.add(f"deck_rel_{name}", "m", xn, [d] + bd, cu=[1.0] + [-c for c in bc])
         spans = [(pts[0], pts[-1]) for pts, _ in track.bridge_nodes]
         ib = int(np.argmin([abs(0.5 * (a + b) - xc) for a, b in spans]))
         pts, dofs = track.bridge_nodes[ib]
