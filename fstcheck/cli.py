@@ -5,6 +5,7 @@ Exit codes (results-format.md): 0 all checked indicators within limits, 1 a limi
 """
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 from typing import List, Optional
@@ -161,7 +162,14 @@ def main(argv: list[str] | None = None) -> int:
         if isinstance(e, click.exceptions.Abort):
             print("fstcheck: aborted", file=sys.stderr)
             return 130
-        raise
+        if os.environ.get("FSTCHECK_DEBUG"):
+            raise
+        # a defect of fstcheck, not of the design: exit 3 (computation failed), never 1, so that
+        # a CI gate does not read it as an exceeded limit
+        print(f"fstcheck: internal error ({type(e).__name__}: {e}); the computation did not finish. "
+              "Please report it with the case file; FSTCHECK_DEBUG=1 shows the traceback.",
+              file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":  # pragma: no cover

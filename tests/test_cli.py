@@ -69,6 +69,26 @@ def test_run_unstable_exits_3(tmp_path, capsys):
     assert "time_step" in err and "Traceback" not in err
 
 
+def test_internal_error_exits_3_not_1(tmp_path, capsys, monkeypatch):
+    """A defect of fstcheck must not read as an exceeded limit (1) in a CI gate: exit 3, one line;
+    FSTCHECK_DEBUG=1 re-raises for the traceback."""
+    import fstcheck.runner
+
+    def broken(*a, **k):
+        raise RuntimeError("simulated defect")
+
+    monkeypatch.setattr(fstcheck.runner, "run_command", broken)
+    monkeypatch.delenv("FSTCHECK_DEBUG", raising=False)
+    rc = main(["run", str(_short_case(tmp_path)), "--quiet"])
+    err = capsys.readouterr().err
+    assert rc == 3
+    assert "internal error (RuntimeError: simulated defect)" in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+    monkeypatch.setenv("FSTCHECK_DEBUG", "1")
+    with pytest.raises(RuntimeError, match="simulated defect"):
+        main(["run", str(_short_case(tmp_path)), "--quiet"])
+
+
 @pytest.mark.parametrize("content,key", [
     ("schema = 1\n[track.slab]\nlenght = 3\n", "track.slab.lenght"),
     ("schema = 1\n[track.slab]\nlength = \"3.6 kN\"\n", "track.slab.length"),

@@ -299,7 +299,8 @@ def default_time_step(speed: float, wavelength_min: float | None, f_cut: float) 
 def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, speed: float,
              lead_in: float, distance: float, margin: float, dt: float,
              irregularity: tuple[float, float, np.ndarray] | None = None,
-             integrator: str = "zhai", window: bool = False) -> Histories:
+             integrator: str = "zhai", window: bool = False,
+             group_reach: float | None = None) -> Histories:
     """Run one passage and return the recorded :class:`Histories` (evaluation window only).
 
     speed m/s; lead_in, distance, margin m; dt s; ``irregularity`` = (x0, dx, z) samples of the
@@ -310,6 +311,11 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     dropped and a cell at rest is appended in front (the state shifts by ``cell_dofs``).
     Evaluation points keep their absolute positions. The window must hold the train plus
     ``margin`` behind and ahead plus one cell (:func:`window_length`).
+
+    Element groups (fasteners, isolators, bearings, slab supports in the evaluation zone) record
+    per step the largest value among the elements within ``group_reach`` (m, default ``margin``)
+    of the train: the largest force is under the train, and beyond the track margin the elements
+    carry none (tests: identical maxima with a reach covering the whole zone).
     """
     t_wall = _time.perf_counter()
     tl = make_timeline(vehicle, lead_in, distance, margin, window)
@@ -369,14 +375,18 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     # element groups record only their largest force per step (plus one full history each, the
     # element nearest the zone centre); other sensors record full histories
     gkeys = [k for k, ids in groups.items() if ids]
-    s_group = -np.ones(len(S.names), np.int64)
+    reach = float(margin if group_reach is None else group_reach)
     s_row = -np.ones(len(S.names), np.int64)
     xc = 0.5 * (tl.zone[0] + tl.zone[1])
     keep = [i for i in range(len(S.names)) if not any(i in ids for ids in groups.values())]
-    for g, key in enumerate(gkeys):
+    g_sens = []  # the elements of each group, sorted by position (the kernel scans a window)
+    for key in gkeys:
         ids = groups[key]
-        s_group[ids] = g
         keep.append(ids[int(np.argmin([abs(S.pos[i] - xc) for i in ids]))])
+        g_sens.extend(sorted(ids, key=lambda i: S.pos[i]))
+    g_ptr = np.cumsum([0] + [len(groups[k]) for k in gkeys]).astype(np.int64)
+    g_sens = np.array(g_sens, np.int64)
+    g_pos = np.array([S.pos[i] for i in g_sens], float)
     s_row[keep] = np.arange(len(keep))
     s_hist = np.zeros((n_eval, len(keep)))
     g_hist = np.zeros((n_eval, len(gkeys)))
@@ -402,7 +412,7 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
                int(track.cell_dofs if window else 0), float(track.period),
                int((len(track.rail_x) - 1) // max(track.n_cells, 1)), float(tl.x_lead0 + track.period),
                full_rows(track.K, bw), UM, inv_dM,
-               s_row, s_group, sn_x, sn_w, sn_same, P_hist, qdd_hist, s_hist, g_hist, ms_hist,
+               s_row, g_ptr, g_sens, g_pos, reach, sn_x, sn_w, sn_same, P_hist, qdd_hist, s_hist, g_hist, ms_hist,
                loss, status)
     if status[0] == 2:
         raise ComputationError(f"a wheel left the track model at t = {(status[1] + 1) * dt:.4f} s; "
@@ -441,7 +451,8 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     for g, key in enumerate(gkeys):
         ch[f"{key}_force_max"] = Channel(f"{key}_force_max", "N", g_hist[g],
                                          description=f"largest {key} force in the evaluation zone "
-                                                     f"({len(groups[key])} elements)")
+                                                     f"({len(groups[key])} elements; at each step those "
+                                                     f"within {reach:g} m of the train)")
     meta = {
         "integrator": integrator, "time_step_s": dt, "dofs": n + vehicle.n_dofs,
         "track_dofs": n, "vehicle_dofs": vehicle.n_dofs, "bandwidth": bw,

@@ -66,6 +66,19 @@ def _solve_small(A, b, M, x):
 
 
 @njit(cache=True)
+def _sensor(si, s_ptr, s_idx, s_cu, s_cv, s_ca, u, v, a, off):
+    """Value of sensor si: sum of cu u + cv v + ca a over its DOFs (virtual DOF index - off;
+    outside the model the track is at rest ahead of the train or left behind it: 0)."""
+    n = u.shape[0]
+    s = 0.0
+    for p in range(s_ptr[si], s_ptr[si + 1]):
+        d = s_idx[p] - off
+        if d >= 0 and d < n:
+            s += s_cu[p] * u[d] + s_cv[p] * v[d] + s_ca[p] * a[d]
+    return s
+
+
+@njit(cache=True)
 def _shape(xi, h, N):
     x2 = xi * xi; x3 = x2 * xi
     N[0] = 1 - 3 * x2 + 2 * x3
@@ -83,7 +96,7 @@ def run_kernel(method, dt, n_steps, rec_start,
                kind, G, klin, p0, d0,
                s_ptr, s_idx, s_cu, s_cv, s_ca,
                nP, period, el_per_cell, x_shift, Kb, UM, inv_dM,
-               s_row, s_group, sn_x, sn_w, sn_same, P_hist, qdd_hist, s_hist, g_hist, ms_hist,
+               s_row, g_ptr, g_sens, g_pos, g_reach, sn_x, sn_w, sn_same, P_hist, qdd_hist, s_hist, g_hist, ms_hist,
                loss, status):
     n = u.shape[0]
     nw = wheel_dofs.shape[0]
@@ -118,6 +131,7 @@ def run_kernel(method, dt, n_steps, rec_start,
     tmp = np.zeros(nv)
     shift = 0
     x_origin = 0.0
+    g_lo = g_ptr[:-1].copy(); g_hi = g_ptr[:-1].copy()
     for i in range(n):
         y1[bwm + i] = a0 * u[i] + a2 * v[i] + a[i]
     for step in range(n_steps):
@@ -347,17 +361,29 @@ def run_kernel(method, dt, n_steps, rec_start,
                     val = (Nsh[0, 0] * a[sn_w[k]] + Nsh[0, 1] * a[sn_w[k] + 1]
                            + Nsh[0, 2] * a[sn_w[k + 1]] + Nsh[0, 3] * a[sn_w[k + 1] + 1])
                 ms_hist[ir] = val
-            for g in range(g_hist.shape[1]):
-                g_hist[ir, g] = -1e300
             for si in range(ns):
-                s = 0.0
-                for p in range(s_ptr[si], s_ptr[si + 1]):
-                    d = s_idx[p] - shift * nP
-                    if d >= 0 and d < n:  # outside the window: track at rest (ahead) / left (behind)
-                        s += s_cu[p] * u[d] + s_cv[p] * v[d] + s_ca[p] * a[d]
                 if s_row[si] >= 0:
-                    s_hist[ir, s_row[si]] = s
-                g = s_group[si]
-                if g >= 0 and s > g_hist[ir, g]:
-                    g_hist[ir, g] = s
+                    s_hist[ir, s_row[si]] = _sensor(si, s_ptr, s_idx, s_cu, s_cv, s_ca, u, v, a, shift * nP)
+            # element groups: the largest value among the elements within g_reach of the train
+            # (the largest force is under the train; beyond the track margin the elements carry
+            # none), so the cost per step does not grow with the evaluation zone
+            xlo = 1e300; xhi = -1e300
+            for j in range(nw):
+                xj = wheel_x0[j] + speed * t1
+                xlo = min(xlo, xj); xhi = max(xhi, xj)
+            xlo -= g_reach; xhi += g_reach
+            for g in range(g_ptr.shape[0] - 1):
+                e1 = g_ptr[g + 1]
+                while g_lo[g] < e1 - 1 and g_pos[g_lo[g]] < xlo:
+                    g_lo[g] += 1
+                if g_hi[g] < g_lo[g] + 1:
+                    g_hi[g] = g_lo[g] + 1
+                while g_hi[g] < e1 and g_pos[g_hi[g]] <= xhi:
+                    g_hi[g] += 1
+                best = -1e300
+                for qe in range(g_lo[g], g_hi[g]):
+                    val = _sensor(g_sens[qe], s_ptr, s_idx, s_cu, s_cv, s_ca, u, v, a, shift * nP)
+                    if val > best:
+                        best = val
+                g_hist[ir, g] = best
     status[0] = 0; status[1] = n_steps
