@@ -11,7 +11,7 @@ import numpy as np
 
 from fstcheck.contact import ContactLaw, contact_law
 from fstcheck.solve.time import clamp_front, default_time_step, required_length, window_length
-from fstcheck.track import TrackSpec, TrackSystem, build_track, cell_length, track_spec_from_case
+from fstcheck.track import TrackSpec, TrackSystem, build_track, cell_length, model_length, track_spec_from_case
 from fstcheck.vehicle import VerticalVehicle, build_vertical_vehicle
 
 #: Default end margin (m) between the track ends and the train at start / end of the run.
@@ -86,7 +86,7 @@ def build_vertical_model(case, condition) -> VerticalModel:
     lead_in = run.lead_in
     distance = run.distance
     window = bool(getattr(run, "moving_window", False)) and spec.viaduct is None
-    full_length = required_length(vehicle, lead_in, distance, margin, window=window)
+    full_length = required_length(vehicle, lead_in, distance, margin, window, cell_length(spec))
     if window:
         track = build_track(spec, window_length(vehicle, margin, cell_length(spec)))
         if track.length >= full_length:  # nothing to gain: the whole run fits in one window
@@ -101,10 +101,15 @@ def build_vertical_model(case, condition) -> VerticalModel:
                           getattr(run, "contact_stiffness", None))
     from fstcheck.solve.time.driver import make_timeline
 
-    tl = make_timeline(vehicle, lead_in, distance, margin, window)
+    # the profile is that of the full-track run whatever the model (same seed -> same rail under
+    # the wheels); a moving window's coordinates are shifted by its longer rear margin
+    tl = make_timeline(vehicle, lead_in, distance, margin)
     x_trail0 = tl.x_lead0 - vehicle.length
     ramp = (x_trail0, x_trail0 + 0.5 * lead_in)
-    irregularity = irregularity_samples(irr_spec, max(full_length, track.length), ramp)
+    full = required_length(vehicle, lead_in, distance, margin)
+    _, dx, z = irregularity_samples(irr_spec, max(full, model_length(spec, full)), ramp)
+    shift = make_timeline(vehicle, lead_in, distance, margin, window, cell_length(spec)).x_lead0 - tl.x_lead0
+    irregularity = (shift, dx, z)
     return VerticalModel(vehicle=vehicle, spec=spec, track=track, contact=contact, speed=speed,
                          dt=dt, lead_in=lead_in, distance=distance, margin=margin,
                          integrator=run.integrator or "zhai", irregularity=irregularity, window=window)

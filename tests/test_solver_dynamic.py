@@ -8,7 +8,7 @@ import pytest
 
 from fstcheck.contact import contact_law
 from fstcheck.solve.time import required_length, simulate
-from fstcheck.track import RailSpec, build_track
+from fstcheck.track import RailSpec, build_track, cell_length
 from fstcheck.vehicle import build_vertical_vehicle
 from fstcheck.vehicle.vertical import VerticalVehicle
 from solver_fixtures import CHN60, CRH6, SEED001, damping_pad_fst, monolithic, steel_spring_fst
@@ -183,20 +183,21 @@ def test_moving_window_matches_full_track(spec_fn, veh):
     and rail/slab RMS accelerations within 5 % — the documented accuracy of the window, set by
     the transients of each cell shift (see driver.WINDOW_*_MARGINS); the time-step error of the
     rail acceleration RMS at the default 1e-4 s is 4 % for comparison (docs/model.md)."""
-    from fstcheck.solve.time import clamp_front, window_length
+    from fstcheck.solve.time import clamp_front, rear_margin, window_length
 
     spec = spec_fn()
     V = build_vertical_vehicle(veh)
     lead, dist, margin, v = 20.0, 60.0, 20.0, 160 / 3.6
-    full = build_track(spec, required_length(V, lead, dist, 2 * margin))
+    # the full track with the window's rear margin: both runs in the same coordinates
+    rear = rear_margin(margin, True, cell_length(spec))
+    full = build_track(spec, required_length(V, lead, dist, rear))
     win = build_track(spec, window_length(V, margin, full.period))
     clamp_front(win)
     c = contact_law("hertz", V.wheel_radius, float(V.static_wheel_loads[0]))
     x = np.arange(0.0, full.length + 0.01, 0.01)
-    rear = 2 * margin
     ramp = 0.5 * (1 - np.cos(np.pi * np.clip((x - rear) / (0.5 * lead), 0, 1)))
     prof = (0.0, 0.01, _ref_irr(x - rear) * ramp)
-    a = simulate(V, full, c, v, lead, dist, 2 * margin, 1e-4, prof, "zhai")
+    a = simulate(V, full, c, v, lead, dist, rear, 1e-4, prof, "zhai")
     b = simulate(V, win, c, v, lead, dist, margin, 1e-4, prof, "zhai", window=True)
     assert b.meta["dofs"] < a.meta["dofs"]
     for name in a.channels:
@@ -207,3 +208,40 @@ def test_moving_window_matches_full_track(spec_fn, veh):
             ra, rb = np.sqrt(np.mean(a[name] ** 2)), np.sqrt(np.mean(b[name] ** 2))
             print(f"{name} rms: full {ra:.6g} window {rb:.6g}")
             assert rb == pytest.approx(ra, rel=0.05), name
+
+
+@pytest.mark.slow
+def test_case_level_moving_window_sees_the_same_track_and_profile():
+    """A case run with run.moving_window = true meets the same slabs and the same random profile
+    under the wheels as the full-track run (window coordinates shifted by whole cells, profile of
+    the full-track run): wheel forces and car-body accelerations agree to 1e-5 of their peak
+    (measured 1.4e-6: the shift transients), displacements and element forces to 0.05 %, rail/slab
+    RMS accelerations to 2 % (measured <= 1.3 % at margin 20 m, driver.WINDOW_REAR_MARGINS).
+    Before this was fixed the window saw another slab layout and profile sample, and ΔP/P̄
+    differed by 50 %."""
+    from pathlib import Path
+
+    from fstcheck.case import load_case
+    from fstcheck.model import build_vertical_model, simulate_model
+
+    root = Path(__file__).resolve().parents[1]
+    h = {}
+    for w in (False, True):
+        case = load_case(root / "cases" / "seed002-crh6-fst-4.8m.toml",
+                         overrides={"run.distance": "60 m", "run.lead_in": "20 m", "run.moving_window": w})
+        cond = next(c for c in case.conditions if not c.needs_spatial_model)
+        m = build_vertical_model(case, cond)
+        assert m.window == w
+        h[w] = simulate_model(m)
+    a, b = h[False], h[True]
+    assert b.meta["track_dofs"] < a.meta["track_dofs"]
+    for k in a.channels:
+        if k.startswith("wheel_position"):
+            continue
+        x, y = a[k], b[k]
+        if k.startswith(("wheel_force", "car_body_acc")):
+            np.testing.assert_allclose(y, x, rtol=0, atol=1e-5 * np.abs(x).max(), err_msg=k)
+        elif k.startswith(("rail_acc", "slab_acc")):
+            assert np.sqrt(np.mean(y ** 2)) == pytest.approx(np.sqrt(np.mean(x ** 2)), rel=0.02), k
+        else:
+            assert y.max() == pytest.approx(x.max(), rel=5e-4), k

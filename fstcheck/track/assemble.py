@@ -168,6 +168,12 @@ def cell_length(spec: TrackSpec) -> float:
     return spec.fastener_spacing if spec.slab is None else spec.slab.length + spec.slab.gap
 
 
+def model_length(spec: TrackSpec, min_length: float) -> float:
+    """Length (m) of the track model built for ``min_length``: whole cells (:func:`cell_length`)."""
+    period = cell_length(spec)
+    return int(math.ceil(min_length / period)) * period
+
+
 def build_track(spec: TrackSpec, min_length: float) -> TrackSystem:
     """Assemble the track model of at least ``min_length`` (m); returns :class:`TrackSystem`.
 
@@ -183,14 +189,13 @@ def build_track(spec: TrackSpec, min_length: float) -> TrackSystem:
     # its cell, the joint centres are the cell boundaries). Every cell has the same nodes, so the
     # DOF numbering is periodic (see TrackSystem.cell_dofs) - the moving window relies on it.
     period = cell_length(spec)
+    length = model_length(spec, min_length)
     if spec.slab is None:
-        nf = int(math.ceil(min_length / s))
-        length = nf * s
+        nf = int(round(length / s))
         fast_x = s / 2 + s * np.arange(nf)
         n_cells = nf
     else:
-        ns = int(math.ceil(min_length / period))
-        length = ns * period
+        ns = int(round(length / period))
         starts = period * np.arange(ns) + spec.slab.gap / 2
         slabs = np.column_stack([starts, starts + spec.slab.length])
         off = centred_offsets(spec.slab.length, s)

@@ -8,6 +8,7 @@ records, the evaluation points, and the time step.
 """
 from __future__ import annotations
 
+import math
 import time as _time
 from dataclasses import dataclass
 
@@ -35,27 +36,40 @@ class Timeline:
     zone: tuple[float, float]  # fixed evaluation points lie in here (passed by the whole train)
 
 
+def rear_margin(margin: float, window: bool = False, period: float = 0.0) -> float:
+    """Track (m) behind the train at the start: ``margin``; for a moving window at least
+    WINDOW_REAR_MARGINS x margin, rounded up so that the window's coordinates differ from the
+    full track's by whole cells of ``period`` m (the same slabs under the same stretch of rail)."""
+    if not window:
+        return margin
+    extra = (WINDOW_REAR_MARGINS - 1.0) * margin
+    if period > 0.0:
+        extra = math.ceil(extra / period - 1e-9) * period
+    return margin + extra
+
+
 def required_length(vehicle: VerticalVehicle, lead_in: float, distance: float, margin: float,
-                    window: bool = False) -> float:
+                    window: bool = False, period: float = 0.0) -> float:
     """Track length (m) so that the train starts ``margin`` from the start and ends ``margin`` before the end.
 
-    With ``window`` the rear margin is WINDOW_REAR_MARGINS x margin (the virtual track length).
+    With ``window`` the rear margin is :func:`rear_margin` (the virtual track length).
     """
-    return (WINDOW_REAR_MARGINS + 1 if window else 2) * margin + vehicle.length + lead_in + distance
+    return rear_margin(margin, window, period) + margin + vehicle.length + lead_in + distance
 
 
 #: Behind and ahead of the train the moving window keeps this many margins. Dropping a cell
-#: releases the rail behind the train, appending one releases the clamp in front; measured on the
-#: seed 002 FST at 160 km/h (margin 20 m): rear 1 x margin -> rail displacement error 8e-6 m,
-#: 2 x -> 4e-9 m; front 1 x -> rail acceleration RMS +8 %, 1.5 x -> +3 %, 2 x -> +2 %.
-#: tests/test_solver_dynamic.py::test_moving_window_matches_full_track.
-WINDOW_REAR_MARGINS = 2.0
+#: releases the rail behind the train (a transient that runs forward along the rail), appending
+#: one releases the clamp in front. Rail acceleration RMS, window vs full track, 160 km/h, margin
+#: 20 m (tests/test_solver_dynamic.py::test_moving_window_matches_full_track): rear 2 x margin ->
+#: +1.1 % on the seed 002 FST (4.9 m cells) but +16.5 % on the seed 001 FST (12 m cells);
+#: rear 3 x -> +1.3 % and +3.1 %; front 3 x instead of 2 x changes < 1 %.
+WINDOW_REAR_MARGINS = 3.0
 WINDOW_FRONT_MARGINS = 2.0
 
 
 def window_length(vehicle: VerticalVehicle, margin: float, period: float) -> float:
     """Length (m) of the moving window: rear margins + train + front margins + one cell of travel."""
-    return (WINDOW_REAR_MARGINS + WINDOW_FRONT_MARGINS) * margin + vehicle.length + period
+    return rear_margin(margin, True, period) + WINDOW_FRONT_MARGINS * margin + vehicle.length + period
 
 
 def clamp_front(track: TrackSystem, stiffness: float = 1e12) -> None:
@@ -71,8 +85,8 @@ def clamp_front(track: TrackSystem, stiffness: float = 1e12) -> None:
 
 
 def make_timeline(vehicle: VerticalVehicle, lead_in: float, distance: float, margin: float,
-                  window: bool = False) -> Timeline:
-    x0 = (WINDOW_REAR_MARGINS if window else 1.0) * margin + vehicle.length
+                  window: bool = False, period: float = 0.0) -> Timeline:
+    x0 = rear_margin(margin, window, period) + vehicle.length
     z0 = x0 + lead_in
     z1 = x0 + lead_in + distance - vehicle.length
     if z1 <= z0:
@@ -318,7 +332,7 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     carry none (tests: identical maxima with a reach covering the whole zone).
     """
     t_wall = _time.perf_counter()
-    tl = make_timeline(vehicle, lead_in, distance, margin, window)
+    tl = make_timeline(vehicle, lead_in, distance, margin, window, track.period)
     if window:
         if not track.periodic:
             raise ValueError("moving window needs a periodic track")
