@@ -86,12 +86,11 @@ def build_vertical_model(case, condition) -> VerticalModel:
     lead_in = run.lead_in
     distance = run.distance
     window = bool(getattr(run, "moving_window", False)) and spec.viaduct is None
-    full_length = required_length(vehicle, lead_in, distance, margin, window, cell_length(spec))
+    full_length = required_length(vehicle, lead_in, distance, margin)
     if window:
         track = build_track(spec, window_length(vehicle, margin, cell_length(spec)))
-        if track.length >= full_length:  # nothing to gain: the whole run fits in one window
+        if track.length >= model_length(spec, full_length):  # no gain: the full track is not longer
             window = False
-            full_length = required_length(vehicle, lead_in, distance, margin)
         else:
             clamp_front(track)
     if not window:
