@@ -105,8 +105,7 @@ def build_vertical_model(case, condition) -> VerticalModel:
     tl = make_timeline(vehicle, lead_in, distance, margin)
     x_trail0 = tl.x_lead0 - vehicle.length
     ramp = (x_trail0, x_trail0 + 0.5 * lead_in)
-    full = required_length(vehicle, lead_in, distance, margin)
-    _, dx, z = irregularity_samples(irr_spec, max(full, model_length(spec, full)), ramp)
+    _, dx, z = irregularity_samples(irr_spec, max(full_length, model_length(spec, full_length)), ramp)
     shift = make_timeline(vehicle, lead_in, distance, margin, window, cell_length(spec)).x_lead0 - tl.x_lead0
     irregularity = (shift, dx, z)
     return VerticalModel(vehicle=vehicle, spec=spec, track=track, contact=contact, speed=speed,
