@@ -251,10 +251,11 @@ def _define_sensors(track: TrackSystem, zone: tuple[float, float]) -> tuple[_Sen
         rel_points[f"rail_disp_{name}"] = (d, xn)
     if slab is not None:
         for name, x in (("mid_slab", track.slabs[slab].mean()), ("slab_end", track.slabs[slab, 1])):
-            d = track.slab_node_near(slab, x) + dks * V.nP
-            S.add(f"slab_disp_{name}", "m", float(x + offs), [d], cu=[1.0])
             xs, ds = track.slab_nodes[slab]
-            rel_points[f"slab_disp_{name}"] = (d, float(xs[int(np.argmin(np.abs(ds - d)))]))
+            i = int(np.argmin(np.abs(xs - x)))  # the slab node nearest x
+            d = int(ds[i]) + dks * V.nP
+            S.add(f"slab_disp_{name}", "m", float(x + offs), [d], cu=[1.0])
+            rel_points[f"slab_disp_{name}"] = (d, float(xs[i]))
             S.add(f"slab_acc_{name}", "m/s^2", float(x + offs), [d], ca=[1.0])
     if track.bridge_nodes:
         # FST deformation on a viaduct: rail and slab relative to the deck below (the absolute
