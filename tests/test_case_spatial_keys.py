@@ -187,3 +187,13 @@ def test_monolithic_bed_has_no_isolators():
     geometry = spatial_track_geometry(load_case(ROOT / "cases" / "seed003-line5-monolithic.toml"))
     assert geometry.isolator_lateral_positions == ()
     assert geometry.isolator_depth is None
+
+
+def test_side_isolators_switched_off_keep_their_positions_unused(tmp_path):
+    """count_per_end = 0 (a with/without comparison overrides the count alone): the case loads,
+    and the spatial track has no side isolators, whatever positions the removed ones had."""
+    path = _case_file(tmp_path, track__side_isolator__count_per_end=0)
+    geometry = spatial_track_geometry(load_case(path))
+    with_them = spatial_track_geometry(load_case(_case_file(tmp_path)))
+    assert len(with_them.side_isolator_lateral_positions) > 0
+    assert len(geometry.side_isolator_lateral_positions) == 0

@@ -351,7 +351,9 @@ class TrackModel(CaseTable):
             if sup.lateral_force_height is not None and sup.lateral_force_height > slab.thickness:
                 fail(("support", "lateral_force_height"), f"above the slab top "
                      f"({sup.lateral_force_height:g} m > thickness {slab.thickness:g} m)")
-        if self.side_isolator is not None:
+        if self.side_isolator is not None and self.side_isolator.count_per_end > 0:
+            # count_per_end = 0 switches the side isolators off (a with/without comparison
+            # overrides only the count): the positions of the isolators it removes are unused
             _check_lateral_positions(("side_isolator",), self.side_isolator.lateral_positions,
                                      self.side_isolator.count_per_end, "count_per_end",
                                      slab.width)
