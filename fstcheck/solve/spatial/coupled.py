@@ -23,7 +23,7 @@ from fstcheck.errors import CaseError, ComputationError
 from fstcheck.contact.layer import FORCE, WHEEL_COLUMN, check_status
 from fstcheck.solve.spatial import coupled_kernel as ck
 from fstcheck.solve.spatial.coupled_setup import (element_groups, load_matrix, rail_dof_table,
-                                                  sensor_rows)
+                                                  rear_anchor, sensor_rows)
 from fstcheck.solve.spatial.coupled_structs import (ContactArrays, Records, State, TrackArrays,
                                                     Work)
 from fstcheck.solve.spatial.coupled_types import (WHEEL_RECORD, CoupledInputs, CoupledResult,
@@ -124,19 +124,24 @@ def _sparse(M, C) -> dict[str, np.ndarray]:
 def _track_arrays(inp: CoupledInputs) -> tuple[TrackArrays, int]:
     tr, h = inp.track, inp.time_step
     bw = tr.half_bandwidth()
-    K = tr.K
+    K, M, C = tr.K, tr.M, tr.C
     rail_idx = rail_dof_table(tr)
     window = _window_constants(inp) if inp.moving_window else None
-    if window is not None:  # the window's front rail ends clamped: ahead of the car at rest
+    rear = {"rear_dofs": np.zeros(0, np.int64), "held_dofs": np.zeros(0, np.int64),
+            "held_k": np.zeros((0, 0))}
+    if window is not None:  # the front rail ends clamped: ahead of the car at rest
         d = np.zeros(tr.n_dofs)
         d[rail_idx[:, -1, :].ravel()] = FRONT_CLAMP_STIFFNESS
-        K = (K + sp.diags(d)).tocsr()
-    K_eff = (K + (4.0 / h ** 2) * tr.M + (2.0 / h) * tr.C).tocsr()
+        added, *held = rear_anchor(tr, rail_idx, window["elements_per_cell"])
+        rear = dict(zip(rear, held))
+        K = (K + sp.diags(d) + added["K"]).tocsr()
+        M, C = (M + added["M"]).tocsr(), (C + added["C"]).tocsr()
+    K_eff = (K + (4.0 / h ** 2) * M + (2.0 / h) * C).tocsr()
     L, inv_d = factor_rows(K_eff, bw, pad=False)
     Kc = sp.csr_matrix(K, copy=True)
     Kc.sum_duplicates()
     T = TrackArrays(L=L, inv_d=inv_d, split=split_factor(K_eff, bw),
-                    splitK=split_factor(K, bw), **_sparse(tr.M, tr.C),
+                    splitK=split_factor(K, bw), **_sparse(M, C),
                     rail_x=np.asarray(tr.rail_x, float), rail_idx=rail_idx,
                     head_height=float(tr.geometry.rail_head_height),
                     wheelset_x=np.asarray(inp.vehicle.wheelset_x, float),
@@ -144,7 +149,7 @@ def _track_arrays(inp: CoupledInputs) -> tuple[TrackArrays, int]:
                                   "shift_at": 0.0}),
                     k_ptr=Kc.indptr.astype(np.int64), k_idx=Kc.indices.astype(np.int64),
                     k_val=Kc.data.astype(float),
-                    splitM=split_factor(tr.M, bw) if window is not None else _NO_SPLIT)
+                    splitM=split_factor(M, bw) if window is not None else _NO_SPLIT, **rear)
     return T, bw
 
 
@@ -186,7 +191,8 @@ def _state(inp: CoupledInputs, bw: int, n_f: int) -> State:
                  flex_hi=np.zeros(10 * n_wh, i64), offset=np.zeros(n_wh),
                  loss=np.zeros((n_w, 2), i64), flange=np.zeros((n_w, 2), i64),
                  wheels=np.zeros((n_w, 2, len(WHEEL_COLUMN))), y_rel=np.zeros(n_w),
-                 status=np.zeros(5, i64), window=np.zeros(1, i64), origin=np.zeros(1))
+                 status=np.zeros(5, i64), window=np.zeros(1, i64), origin=np.zeros(1),
+                 rear_load=np.zeros(10 if inp.moving_window else 0))
 
 
 def _work(inp: CoupledInputs, n_f: int, bw: int) -> Work:
@@ -293,8 +299,11 @@ def _initial_state(inp: CoupledInputs, T: TrackArrays, V, C: ContactArrays, st: 
     if start == "convected":
         st.v[:] = (ahead.u - st.u) / h
         st.qd[:] = (ahead.q - st.q) / h
-        M_L, M_inv_d = factor_rows(inp.track.M, bw, pad=False)
-        band_solve_generic(M_L, M_inv_d, -(inp.track.C @ st.v), st.a)
+        n = inp.track.n_dofs  # M and C as the kernel's (a window's rear node included)
+        mass = sp.csr_matrix((T.m_val, T.m_idx, T.m_ptr), shape=(n, n))
+        damping = sp.csr_matrix((T.c_val, (T.c_row, T.c_col)), shape=(n, n))
+        M_L, M_inv_d = factor_rows(mass, bw, pad=False)
+        band_solve_generic(M_L, M_inv_d, -(damping @ st.v), st.a)
     st.y1[:] = 4.0 / h ** 2 * st.u + 4.0 / h * st.v + st.a
     return iterations
 

@@ -146,16 +146,38 @@ def contact_flexibility(st, wk):
 
 
 @njit(cache=True)
+def _hold_rear(T, st):
+    """Before a shift: the load b = -K_ab u_b (N, N m) on the rails' next first node of the
+    held node b, the last rail node of the cell about to be dropped, at its present
+    displacement (:func:`fstcheck.solve.spatial.coupled_setup.rear_anchor`)."""
+    for i in range(T.rear_dofs.shape[0]):
+        acc = 0.0
+        for j in range(T.held_dofs.shape[0]):
+            acc += T.held_k[i, j] * st.u[T.held_dofs[j]]
+        st.rear_load[i] = -acc
+
+
+@njit(cache=True)
+def _add_rear_load(T, st, r):
+    """r += b, the held rear node's load on the rails' first node (none on a full track)."""
+    for i in range(T.rear_dofs.shape[0]):
+        r[T.rear_dofs[i]] += st.rear_load[i]
+
+
+@njit(cache=True)
 def shift_window(T, st, wk, x_car, h):
     """Moving window: when the leading wheel has advanced one cell past T.shift_at, drop the
     rear cell and append one at rest in front (the state shifts by T.cell_dofs, the origin by
-    T.period, every cached column is recomputed) and make the accelerations consistent with
-    the new window's equations of motion at the wheels' present positions (car at x_car, m),
-    M a = G f - K u - C v (else the average-acceleration rule carries the cut as an undamped
-    oscillation of a); y1 follows. Returns False when a wheel is off the window."""
+    T.period, every cached column is recomputed), hold the dropped cell's last rail node at its
+    present displacement (the load b on the rails' new first node, :func:`_hold_rear`) and make
+    the accelerations consistent with the new window's equations of motion at the wheels'
+    present positions (car at x_car, m), M a = G f + b - K u - C v (else the
+    average-acceleration rule carries the cut as an undamped oscillation of a); y1 follows.
+    Returns False when a wheel is off the window."""
     nP = T.cell_dofs
     if nP <= 0 or x_car + T.wheelset_x.max() - st.origin[0] <= T.shift_at:
         return True
+    _hold_rear(T, st)
     u, v, a, n = st.u, st.v, st.a, st.u.shape[0]
     for i in range(n - nP):
         u[i] = u[i + nP]
@@ -183,6 +205,7 @@ def shift_window(T, st, wk, x_car, h):
     for j in range(wk.gd.shape[0]):
         for m in range(10):
             r[wk.gd[j, m]] += st.f[2 * j] * wk.g[j, 0, m] + st.f[2 * j + 1] * wk.g[j, 1, m]
+    _add_rear_load(T, st, r)
     solve_split(T.splitM, r, a, wk.sep)
     a0 = 4.0 / (h * h)
     a2 = 4.0 / h
@@ -193,9 +216,11 @@ def shift_window(T, st, wk, x_car, h):
 
 @njit(cache=True)
 def track_predictor(T, st, wk, h):
-    """u* = K_eff^-1 (M y1 + C (2/h u + v)) (average-acceleration Newmark without contact)."""
+    """u* = K_eff^-1 (M y1 + C (2/h u + v) + b) (average-acceleration Newmark without contact;
+    b the held rear node's load on a moving window)."""
     newmark_rhs(T.m_ptr, T.m_idx, T.m_val, st.y1, T.c_row, T.c_col, T.c_val, 2.0 / h, st.u,
                 st.v, wk.r)
+    _add_rear_load(T, st, wk.r)
     solve_split(T.split, wk.r, wk.us, wk.sep)
 
 

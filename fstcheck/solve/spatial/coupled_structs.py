@@ -17,7 +17,9 @@ class TrackArrays(NamedTuple):
     ``head_height`` (m, running surface above the shear centre); ``wheelset_x`` (m, from the
     car centre). Moving window (else ``cell_dofs`` 0): ``cell_dofs``, ``period`` (m),
     ``elements_per_cell``, ``shift_at`` (m, window x of the leading wheel that triggers a
-    shift), K as CSR (``k_ptr``, ``k_idx``, ``k_val``) and M's partition ``splitM``."""
+    shift), K as CSR (``k_ptr``, ``k_idx``, ``k_val``), M's partition ``splitM`` and the rear
+    boundary (:func:`.coupled_setup.rear_anchor`): the rails' first-node DOFs ``rear_dofs``,
+    the held node's DOFs before a shift ``held_dofs`` and their coupling ``held_k`` (N/m)."""
 
     L: np.ndarray
     inv_d: np.ndarray
@@ -41,6 +43,9 @@ class TrackArrays(NamedTuple):
     k_idx: np.ndarray
     k_val: np.ndarray
     splitM: tuple
+    rear_dofs: np.ndarray
+    held_dofs: np.ndarray
+    held_k: np.ndarray
 
 
 class ContactArrays(NamedTuple):
@@ -76,7 +81,8 @@ class State(NamedTuple):
     the rail element, the element of its cached columns, the columns K_eff^-1 e_d (10 n_wh, n)
     with their supports, the contact offsets (m); loss/flange step counts (n_w, 2); the layer's
     wheel outputs (n_w, 2, fields) and the wheelsets' lateral position on the rails (n_w); the
-    moving window's shifts and origin (model x of window x = 0, m)."""
+    moving window's shifts, origin (model x of window x = 0, m) and the load of the held rail
+    node behind it on the rails' first node (N, N m; :func:`.coupled_setup.rear_anchor`)."""
 
     q: np.ndarray
     qd: np.ndarray
@@ -101,6 +107,7 @@ class State(NamedTuple):
     status: np.ndarray
     window: np.ndarray
     origin: np.ndarray
+    rear_load: np.ndarray
 
 
 class Work(NamedTuple):
