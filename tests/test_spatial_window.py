@@ -1,0 +1,102 @@
+"""The coupled spatial model's moving window against the full track: the window's rear boundary.
+
+References: the full-track run of the same case (every indicator); the Euler-Bernoulli (Hermite
+cubic) beam element's end-node stiffness 12 EI/l^3, 4 EI/l, 6 EI/l^2 (Przemieniecki (1968),
+Theory of Matrix Structural Analysis, ch. 5) for the rail element the window's rear node keeps.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fstcheck.case import load_case
+from fstcheck.pipeline import run_case
+from fstcheck.solve.spatial.coupled_setup import rail_dof_table, rear_anchor
+from fstcheck.solve.spatial.from_case import build_spatial_model
+from fstcheck.track import cell_length, track_spec_from_case
+from fstcheck.track.spatial_assemble import build_spatial_track
+from fstcheck.track.spatial_case import spatial_track_geometry
+
+CASE_36 = Path(__file__).resolve().parents[1] / "cases" / "seed002-crh6-fst-3.6m.toml"
+#: the cut-down 200 km/h run: 10 m end margins (window 31.7 m behind the car, 60 m ahead), 20 m
+#: lead-in, 100 m evaluated, 2e-4 s (the same in both runs)
+CUT_DOWN = {"run.distance": "100 m", "run.lead_in": "20 m", "run.track_margin": "10 m",
+            "run.time_step": "2e-4 s"}
+
+
+def _straight_200(case):
+    return next(c for c in case.conditions if c.name == "straight-200")
+
+
+@pytest.fixture(scope="module")
+def window_model():
+    case = load_case(CASE_36, overrides={**CUT_DOWN, "run.moving_window": True})
+    return case, build_spatial_model(case, _straight_200(case))
+
+
+def test_rear_node_keeps_the_dropped_rail_element_and_loads_the_held_node():
+    """The rails' first node of the window with the additions of ``rear_anchor`` has the K, M
+    and C rows of the interior node one cell ahead (exact: the numbering repeats every cell),
+    except the coupling to the held node, which is returned as K_ab; the added stiffness is the
+    Euler-Bernoulli end block of the rail element ahead of the joint, 12 EI/l^3, 4 EI/l and
+    |6 EI/l^2| in w, theta (rel 1e-9; measured ~1e-15)."""
+    case = load_case(CASE_36)
+    spec = track_spec_from_case(case.track, case.foundation, case.run)
+    track = build_spatial_track(spec, 4 * cell_length(spec), spatial_track_geometry(case))
+    rail_idx = rail_dof_table(track)
+    per_cell = (len(track.rail_x) - 1) // track.n_cells
+    added, first, held, coupling = rear_anchor(track, rail_idx, per_cell)
+    nP = track.cell_dofs
+    inner = rail_idx[:, per_cell, :].ravel()
+    assert np.array_equal(first + nP, inner)
+    assert np.array_equal(held, rail_idx[:, per_cell - 1, :].ravel())
+    for name in ("K", "M", "C"):
+        X = getattr(track, name).tocsr()
+        rows = (X + added[name]).tocsr()[first][:, :2 * nP].toarray()
+        ahead = X[inner][:, nP:3 * nP].toarray()
+        scale = max(np.abs(ahead).max(), 1.0)
+        assert np.abs(rows - ahead[:, :2 * nP]).max() <= 1e-12 * scale, name
+        behind = X[inner][:, :nP].toarray()  # the interior node's coupling behind it:
+        others = np.setdiff1d(np.arange(nP), held)  # the held node's only
+        assert not np.any(behind[:, others]), name
+    assert np.array_equal(coupling, track.K.tocsr()[inner][:, held].toarray())
+    EI = spec.rail.EI
+    length = track.rail_x[per_cell] - track.rail_x[per_cell - 1]
+    block = added["K"].tocsr()[first[:2]][:, first[:2]].toarray()  # left rail (w, theta)
+    assert block[0, 0] == pytest.approx(12 * EI / length ** 3, rel=1e-9)
+    assert block[1, 1] == pytest.approx(4 * EI / length, rel=1e-9)
+    assert abs(block[0, 1]) == pytest.approx(6 * EI / length ** 2, rel=1e-9)
+
+
+@pytest.mark.slow
+def test_cut_down_seed002_case_on_the_window_matches_the_full_track(window_model):
+    """The seed 002 3.6 m case at 200 km/h cut down (:data:`CUT_DOWN`) through run_case with
+    run.moving_window true and false. The slab-joint rail sensor sits on a cell boundary and
+    spends a whole cell of travel at the window's rear end (asserted from the geometry), where
+    a free rear end, released at every shift, made the rail vertical acceleration RMS +191 %
+    (1.100 g against 0.378 g; 4.7 g RMS at the free end while the full track has 0.08 g).
+    Every indicator agrees: the rails' acceleration RMS within 1 % (measured -0.29 % vertical,
+    +0.42 % lateral; the window documents 5 %), every other indicator within 1e-5 (measured
+    <= 3.4e-6, the wheel-load reduction rate)."""
+    case, model = window_model
+    period = model.track.period
+    joint = max(s.x for s in model.inputs.sensors if s.key.point == "slab_joint")
+    assert joint / period == pytest.approx(round(joint / period), abs=1e-9)
+    assert model.inputs.speed * model.inputs.duration > joint + 2 * period
+    values, dofs = {}, {}
+    for window in (True, False):
+        run = load_case(CASE_36, overrides={**CUT_DOWN, "run.moving_window": window})
+        (cond,) = run_case(run, conditions=[_straight_200(run)]).conditions
+        assert cond.solver.extra["moving_window"] is window
+        dofs[window] = cond.solver.dofs
+        values[window] = {i.id: i.value for i in cond.indicators if i.value is not None}
+    assert dofs[True] < dofs[False]
+    assert values[True].keys() == values[False].keys()
+    assert {"rail_vertical_acceleration_rms", "rail_lateral_acceleration_rms"} <= set(values[True])
+    errors = {ind: values[True][ind] / full - 1.0 for ind, full in values[False].items() if full}
+    print("window vs full track, relative:", {k: f"{e:+.1e}" for k, e in errors.items()})
+    for ind, error in errors.items():
+        rail_rms = ind.startswith("rail_") and ind.endswith("acceleration_rms")
+        assert abs(error) < (0.01 if rail_rms else 1e-5), ind
