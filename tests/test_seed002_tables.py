@@ -1,6 +1,6 @@
 """tools/seed002_tables.py: each fstcheck value lands in the paper's cell, with its difference.
 
-Reference values: seed 002 Tables 5-8 and 11-13 as typed in tests/data/seed002_paper_tables.toml;
+Reference values: seed 002 Tables 5-16 as typed in tests/data/seed002_paper_tables.toml;
 the fstcheck side is a small synthetic JSON result (docs/results-format.md), so every expected
 cell is known exactly. Differences are (fstcheck - paper) / paper in %, printed to 0.1 %.
 """
@@ -111,26 +111,55 @@ def test_values_land_in_their_cells(tmp_path):
     assert _cell(md, 5, h, "Specified code limits", "paper") == "60.92"
     assert _cell(md, 5, h, "Specified code limits", "fstcheck") == "60"
     assert _cell(md, 5, h, "Specified code limits", "Δ (%)") == "-1.5"
-    # Tables 11-13: the reference cases (450 mm) fill only the 450 mm columns
-    t = "Derailment coefficient, L = 4.8 m, 450 mm"
-    assert _cell(md, 12, t, "Curve-160", "fstcheck") == "0.300"
-    assert _cell(md, 12, t, "Curve-160", "paper") == "0.272"
-    assert _cell(md, 12, "Derailment coefficient, L = 4.8 m, 350 mm", "Curve-160",
+    # Tables 9-13 compare results without side isolators: the reference cases (with them)
+    # fill none of their columns, but the "+" columns of Tables 14-16 (seed 002 Table 14,
+    # L = 3.6 m, "+", Curve-140: rail lateral displacement 0.292 mm, as Table 7)
+    assert _cell(md, 12, "Derailment coefficient, L = 4.8 m, 450 mm", "Curve-160",
+                 "fstcheck") == "not run"
+    r14 = "Lateral displacement of the rail (mm), L = 3.6 m, +"
+    assert _cell(md, 14, r14, "Curve-140", "paper") == "0.292"
+    assert _cell(md, 14, r14, "Curve-140", "fstcheck") == "0.146"
+    assert _cell(md, 14, "Lateral displacement of the rail (mm), L = 3.6 m, -", "Curve-140",
                  "fstcheck") == "not run"
 
 
 def test_sweep_variants_fill_the_thickness_columns(tmp_path):
     # Paper: seed 002 Table 13, L = 3.6 m, 550 mm, Straight line-200: comfort index 0.942.
+    side = "track.side_isolator.count_per_end"
     out = _write(tmp_path / "sweep.json", CASE_36, {"straight-200": {"comfort_index": 0.471}},
-                 variants=[{"track.slab.thickness": 0.35}, {"track.slab.thickness": "550 mm"}])
+                 variants=[{"track.slab.thickness": 0.35, side: 0},
+                           {"track.slab.thickness": "550 mm", side: 0},
+                           {"track.slab.thickness": "550 mm", side: 2}])
     md = _document([out])
     c = "Comfort index, L = 3.6 m, 550 mm"
     assert _cell(md, 13, c, "Straight line-200", "fstcheck") == "0.471"
     assert _cell(md, 13, c, "Straight line-200", "Δ (%)") == "-50.0"
     assert _cell(md, 13, "Comfort index, L = 3.6 m, 450 mm", "Straight line-200",
                  "fstcheck") == "not run"
-    # Tables 5-8 take the 450 mm result only: none here
+    # Tables 5-8 and 14-16 take the 450 mm results only: none here
     assert _cell(md, 6, "Comfort index, L = 3.6 m", "Straight line-200", "fstcheck") == "not run"
+    assert _cell(md, 16, "Vertical stability of the car body, L = 3.6 m, +",
+                 "Straight line-200", "fstcheck") == "not run"
+
+
+def test_side_isolator_variants_fill_tables_14_to_16(tmp_path):
+    # Paper: seed 002 Table 15, L = 4.8 m, Straight line-200: slab vertical displacement
+    # 3.102 mm without ("-") and 1.859 mm with ("+") side-mounted isolators.
+    side = "track.side_isolator.count_per_end"
+    out = _write(tmp_path / "sweep.json", CASE_48,
+                 {"straight-200": {"slab_vertical_displacement": 3.102}},
+                 variants=[{side: 0}, {side: 2}])
+    md = _document([out])
+    col = "Vertical displacement of the floating slab (mm), L = 4.8 m, {}"
+    assert _cell(md, 15, col.format("-"), "Straight line-200", "paper") == "3.102"
+    assert _cell(md, 15, col.format("-"), "Straight line-200", "Δ (%)") == "+0.0"
+    assert _cell(md, 15, col.format("+"), "Straight line-200", "paper") == "1.859"
+    assert _cell(md, 15, col.format("+"), "Straight line-200", "Δ (%)") == "+66.9"  # 3.102/1.859
+    # the "-" variant at 450 mm is Tables 9-13's 450 mm column, the "+" one Tables 5-8's
+    assert _cell(md, 10, "Vertical displacement at the central part of the floating slab (mm), "
+                 "L = 4.8 m, 450 mm", "Straight line-200", "fstcheck") == "3.102"
+    assert _cell(md, 8, "Track vertical displacement (mm), L = 4.8 m", "Straight line-200",
+                 "fstcheck") == "3.102"
 
 
 def test_missing_values(tmp_path):
@@ -148,12 +177,12 @@ def test_paper_tables_are_complete():
     # 5 rows per list; every column maps to a registered indicator id whose display unit is the
     # paper's column unit (g, mm, kN or dimensionless).
     paper = tool.load_paper(tool.PAPER)
-    assert [t.number for t in paper.tables] == [5, 6, 7, 8, 11, 12, 13]
+    assert [t.number for t in paper.tables] == list(range(5, 17))
     for t in paper.tables:
         for c in t.columns:
             assert c.indicator in INDICATORS
             assert INDICATORS[c.indicator].unit == c.unit or c.unit == "-"
-            n_keys = 2 if t.columns_kind == "length" else 6
+            n_keys = {"length": 2, "length-side": 4, "length-thickness": 6}[t.columns_kind]
             assert len(c.values) == n_keys
 
 

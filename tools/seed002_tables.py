@@ -1,17 +1,20 @@
-"""Seed 002 side-by-side tables: the paper's Tables 5-8 and 11-13 against fstcheck results.
+"""Seed 002 side-by-side tables: the paper's Tables 5-16 against fstcheck results.
 
 Reads fstcheck JSON results (docs/results-format.md: one run, several cases or a sweep) of the
 seed 002 reference cases and writes Markdown tables in the paper's layout: the paper's rows
-(working conditions) and columns (indicator x slab length, or x slab length x thickness), each
-paper row followed by the fstcheck value and the difference (fstcheck - paper) / paper in %.
+(working conditions) and columns (indicator x slab length, x slab length x thickness, or x slab
+length x side-mounted isolators), each paper row followed by the fstcheck value and the
+difference (fstcheck - paper) / paper in %.
 
-The published values are tests/data/seed002_paper_tables.toml (seed 002 Tables 5-8 and 11-13,
-full citation in docs/references.md). Each result is placed by its slab length and thickness,
-read from the variant's values (a sweep) or else from the case file the JSON names.
+The published values are tests/data/seed002_paper_tables.toml (seed 002 Tables 5-16, full
+citation in docs/references.md). Each result is placed by its slab length, thickness and
+side-mounted isolators (``track.side_isolator.count_per_end`` > 0: "+", none: "-"), read from the
+variant's values (a sweep) or else from the case file the JSON names.
 
 Usage::
 
     python tools/seed002_tables.py out36.json out48.json > docs/seed002-comparison.md
+    python tools/seed002_tables.py sweep36.json sweep48.json > docs/seed002-comparison.md
 
 Options: ``--paper FILE`` (published values), ``--notes FILE`` (Markdown prose: text before the
 first ``### Table N`` heading is printed before the tables, each ``### Table N`` block after
@@ -47,6 +50,10 @@ NOTES = ROOT / "tools" / "seed002_notes.md"
 #: slab thickness of the fstcheck results compared with Tables 5-8 (mm): that of the reference
 #: cases; the paper does not say which of its 350/450/550 mm slabs Tables 5-8 use
 LENGTH_TABLES_THICKNESS_MM = 450
+#: how each kind of paper table lays out its columns (tests/data/seed002_paper_tables.toml)
+COLUMN_KINDS = ("length", "length-thickness", "length-side")
+#: the case key whose value places a result in a "+" (> 0) or "-" (0) column
+SIDE_COUNT_KEY = "track.side_isolator.count_per_end"
 _DASHES = {"-", "–", "—", ""}
 
 
@@ -65,8 +72,9 @@ class PaperColumn:
 class PaperTable:
     number: int
     title: str
-    columns_kind: str          # "length" or "length-thickness"
+    columns_kind: str          # "length", "length-thickness" or "length-side"
     columns: list[PaperColumn]
+    side: str = "+"            # side-mounted isolators of the results compared ("+" or "-")
 
 
 @dataclass(frozen=True)
@@ -85,6 +93,7 @@ class Run:
     version: str
     length_m: float
     thickness_mm: float
+    side: str                  # side-mounted isolators: "+" installed, "-" none
     conditions: dict[str, dict[str, dict[str, Any]]] = field(default_factory=dict)
     solver: dict[str, dict[str, Any]] = field(default_factory=dict)
 
@@ -117,12 +126,17 @@ def load_paper(path: Path) -> Paper:
                 if len(vs) != len(data["rows"]):
                     raise UsageError(f"{path}: Table {t['number']}, {c.heading} {key}: "
                                      f"{len(vs)} values for {len(data['rows'])} rows")
-        tables.append(PaperTable(t["number"], t["title"], t["columns"], cols))
+        side = t.get("side_isolators", "+")
+        if t["columns"] not in COLUMN_KINDS or side not in ("+", "-"):
+            raise UsageError(f"{path}: Table {t['number']}: columns {t['columns']!r} / "
+                             f"side_isolators {side!r} unknown")
+        tables.append(PaperTable(t["number"], t["title"], t["columns"], cols, side))
     return Paper(list(data["rows"]), dict(data["conditions"]), tables)
 
 
-def _slab_of_case(doc: dict[str, Any], json_path: Path) -> tuple[float, float]:
-    """Slab length (m) and thickness (mm) of the case file a JSON result names."""
+def _slab_of_case(doc: dict[str, Any], json_path: Path) -> tuple[float, float, int]:
+    """Slab length (m), thickness (mm) and side isolators per slab end of the case file a JSON
+    result names."""
     name = doc.get("case", {}).get("file")
     if not name:
         raise UsageError(f"{json_path}: case.file: missing (cannot place the result)")
@@ -130,7 +144,9 @@ def _slab_of_case(doc: dict[str, Any], json_path: Path) -> tuple[float, float]:
     for p in candidates:
         if p.is_file():
             case = load_case(p)
-            return case.track.slab.length, case.track.slab.thickness * 1000.0
+            side = case.track.side_isolator
+            return (case.track.slab.length, case.track.slab.thickness * 1000.0,
+                    side.count_per_end if side is not None else 0)
     raise UsageError(f"{json_path}: case.file: {name} not found (run the tool from the "
                      "directory the run was started in)")
 
@@ -144,9 +160,10 @@ def _slab_value(values: dict[str, Any], key: str, default: float, json_path: Pat
                                                                      str(json_path), key)
 
 
-def _run(doc: dict[str, Any], conditions: list[dict[str, Any]], slab: tuple[float, float],
-         source: str, version: str) -> Run:
-    run = Run(source, doc.get("case", {}).get("name", "?"), version, slab[0], slab[1])
+def _run(doc: dict[str, Any], conditions: list[dict[str, Any]],
+         slab: tuple[float, float, int], source: str, version: str) -> Run:
+    run = Run(source, doc.get("case", {}).get("name", "?"), version, slab[0], slab[1],
+              "+" if slab[2] > 0 else "-")
     for c in conditions:
         run.conditions[c["name"]] = {i["id"]: i for i in c["indicators"]}
         run.solver[c["name"]] = c.get("solver") or {}
@@ -170,12 +187,13 @@ def _runs_of(doc: dict[str, Any], json_path: Path) -> list[Run]:
     runs: list[Run] = []
     for case_doc in doc.get("cases", [doc]):
         if "variants" in case_doc:
-            length, thickness = _slab_of_case(case_doc, json_path)
+            length, thickness, count = _slab_of_case(case_doc, json_path)
             for k, var in enumerate(case_doc["variants"]):
                 values = var.get("values", {})
                 slab = (_slab_value(values, "track.slab.length", length, json_path),
                         _slab_value(values, "track.slab.thickness", thickness / 1000.0,
-                                    json_path) * 1000.0)
+                                    json_path) * 1000.0,
+                        int(values.get(SIDE_COUNT_KEY, count)))
                 runs.append(_run(case_doc, var["conditions"], slab,
                                  f"{json_path.name} variant {k}", version))
         elif "conditions" in case_doc:
@@ -186,14 +204,18 @@ def _runs_of(doc: dict[str, Any], json_path: Path) -> list[Run]:
     return runs
 
 
-def index_runs(runs: list[Run]) -> dict[tuple[str, str], Run]:
-    """Runs by (length key, thickness key); two results for one slab are refused."""
-    out: dict[tuple[str, str], Run] = {}
+RunKey = tuple[str, str, str]   # (length key, thickness key, side "+"/"-")
+
+
+def index_runs(runs: list[Run]) -> dict[RunKey, Run]:
+    """Runs by (length key, thickness key, side isolators); two results for one slab are
+    refused."""
+    out: dict[RunKey, Run] = {}
     for r in runs:
-        key = (r.length_key, r.thickness_key)
+        key = (r.length_key, r.thickness_key, r.side)
         if key in out:
-            raise UsageError(f"{r.source}: a second result for L = {key[0]} m, h = {key[1]} mm "
-                             f"(first: {out[key].source})")
+            raise UsageError(f"{r.source}: a second result for L = {key[0]} m, h = {key[1]} mm, "
+                             f"side isolators {key[2]} (first: {out[key].source})")
         out[key] = r
     return out
 
@@ -232,19 +254,24 @@ def _ours(run: Run | None, condition: str, column: PaperColumn) -> float | None:
     return ind.get("value")
 
 
-def _slots(table: PaperTable, column: PaperColumn) -> list[tuple[str, tuple[str, str], str]]:
+def _slots(table: PaperTable, column: PaperColumn) -> list[tuple[str, RunKey, str]]:
     """(paper key, run key, header suffix) of each sub-column of a paper column."""
     slots = []
+    h = str(LENGTH_TABLES_THICKNESS_MM)
     for key in column.values:
         if table.columns_kind == "length":
-            slots.append((key, (key, str(LENGTH_TABLES_THICKNESS_MM)), f"L = {key} m"))
+            slots.append((key, (key, h, table.side), f"L = {key} m"))
+        elif table.columns_kind == "length-side":
+            length, side = key.split("/")
+            slots.append((key, (length, h, side), f"L = {length} m, {side}"))
         else:
             length, thickness = key.split("/")
-            slots.append((key, (length, thickness), f"L = {length} m, {thickness} mm"))
+            slots.append((key, (length, thickness, table.side),
+                          f"L = {length} m, {thickness} mm"))
     return slots
 
 
-def _limit_cells(table: PaperTable, runs: dict[tuple[str, str], Run]) -> list[list[str]]:
+def _limit_cells(table: PaperTable, runs: dict[RunKey, Run]) -> list[list[str]]:
     """Rows paper / fstcheck / difference of the limits (only where the paper prints limits)."""
     paper, ours, diff = [], [], []
     for col in table.columns:
@@ -260,7 +287,7 @@ def _limit_cells(table: PaperTable, runs: dict[tuple[str, str], Run]) -> list[li
             ["", "Δ (%)", *diff]]
 
 
-def render_table(table: PaperTable, paper: Paper, runs: dict[tuple[str, str], Run]) -> str:
+def render_table(table: PaperTable, paper: Paper, runs: dict[RunKey, Run]) -> str:
     """One paper table as Markdown: per paper row the rows paper, fstcheck, Δ (%)."""
     header = ["Calculation working condition", ""]
     for col in table.columns:
@@ -287,7 +314,7 @@ def render_table(table: PaperTable, paper: Paper, runs: dict[tuple[str, str], Ru
     return "\n".join(lines)
 
 
-def render_mapping(table: PaperTable, runs: dict[tuple[str, str], Run]) -> str:
+def render_mapping(table: PaperTable, runs: dict[RunKey, Run]) -> str:
     """The fstcheck indicator behind each paper column, with the statistic of the results."""
     out = []
     for col in table.columns:
@@ -323,7 +350,7 @@ def render_header(runs: list[Run], commit: str, date: str, machine: str) -> str:
     versions = sorted({r.version for r in runs})
     lines = ["# Seed 002: published tables against fstcheck", "",
              "Generated by `python tools/seed002_tables.py` from fstcheck JSON results; the "
-             "published values are typed in from seed 002 Tables 5-8 and 11-13 "
+             "published values are typed in from seed 002 Tables 5-16 "
              "(tests/data/seed002_paper_tables.toml). Each paper row is followed by the "
              "fstcheck value and the difference Δ = (fstcheck − paper) / paper in %; "
              "`not run` = no fstcheck result for that slab, `n/a` = the model gives no value, "
@@ -339,7 +366,7 @@ def render_header(runs: list[Run], commit: str, date: str, machine: str) -> str:
         windows = sorted({str(s["moving_window"]) for s in solvers if "moving_window" in s})
         wall = sum(s.get("wall_time_s") or 0.0 for s in solvers)
         lines.append(f"| {r.source} | {r.case_name} | L = {r.length_key} m, "
-                     f"h = {r.thickness_key} mm | {len(r.conditions)} | {', '.join(models)} | "
+                     f"h = {r.thickness_key} mm, side isolators {r.side} | {len(r.conditions)} | {', '.join(models)} | "
                      f"{', '.join(f'{s:g}' for s in steps)} | {', '.join(windows)} | "
                      f"{wall:.0f} |")
     return "\n".join(lines)
