@@ -21,6 +21,7 @@ import scipy.sparse as sp
 
 from fstcheck.errors import CaseError, ComputationError
 from fstcheck.contact.layer import FORCE, WHEEL_COLUMN, check_status
+from fstcheck.solve.spatial import coupled_car_newmark as cnk
 from fstcheck.solve.spatial import coupled_kernel as ck
 from fstcheck.solve.spatial.coupled_setup import (element_groups, load_matrix, rail_dof_table,
                                                   sensor_rows)
@@ -57,9 +58,9 @@ def _check_inputs(inp: CoupledInputs) -> int:
             raise CaseError(f"expected a positive {name}, got {value!r}", key=name)
     if inp.record_every < 1:
         raise CaseError(f"expected record_every >= 1, got {inp.record_every}", key="record_every")
-    if inp.integrator != "zhai":
-        raise CaseError(f"the coupled spatial solver integrates the car with 'zhai' only, got "
-                        f"{inp.integrator!r}", key="run.integrator")
+    if inp.integrator not in ("zhai", "newmark"):
+        raise CaseError(f"unknown integrator {inp.integrator!r} (zhai | newmark)",
+                        key="run.integrator")
     n_steps = int(round(inp.duration / inp.time_step))
     xw = inp.vehicle.wheelset_x
     first, last = inp.x_start + xw.min(), inp.x_start + inp.speed * n_steps * inp.time_step + xw.max()
@@ -299,6 +300,18 @@ def _initial_state(inp: CoupledInputs, T: TrackArrays, V, C: ContactArrays, st: 
     return iterations
 
 
+def _stepper(inp: CoupledInputs, V, st: State, maxwell_c: np.ndarray, decay: np.ndarray):
+    """The step loop of ``inp.integrator`` as ``advance(step0, step1, h, x_start, T, V, C, st,
+    wk, R)`` and a function of its counts for ``info``; the Newmark car's loop
+    (:mod:`.coupled_car_newmark`, compiled on its first call) carries its arrays."""
+    if inp.integrator != "newmark":
+        return (lambda *args: ck.run_steps(*args, maxwell_c, decay)), dict
+    cn = cnk.car_newmark_arrays(inp.vehicle, inp.time_step)
+    cnk.start(V, cn, st)
+    return ((lambda *args: cnk.run_steps(*args, cn)),
+            lambda: {"stop_branch_steps": int(cn.count[0])})
+
+
 def run_coupled(inputs: CoupledInputs, progress: Progress | None = None, *,
                 contact_offset: bool = True, start: str = "rest") -> CoupledResult:
     """Run the coupled spatial vehicle-track model of ``inputs`` (module docstring; SI units).
@@ -332,10 +345,11 @@ def run_coupled(inputs: CoupledInputs, progress: Progress | None = None, *,
     decay = np.exp(-h * np.asarray(s.maxwell_series_stiffness, float) / maxwell_c)
     if not ck.start(T, V, C, st, wk, R, float(inp.x_start)) or st.status[0] != 0:
         _raise(st.status, inp, st, wk)
+    advance, counts = _stepper(inp, V, st, maxwell_c, decay)
     chunk = max(1, int(round(CHUNK_TIME / h)))
     for step0 in range(0, n_steps, chunk):
         step1 = min(step0 + chunk, n_steps)
-        ck.run_steps(step0, step1, h, float(inp.x_start), T, V, C, st, wk, R, maxwell_c, decay)
+        advance(step0, step1, h, float(inp.x_start), T, V, C, st, wk, R)
         if st.status[0] != 0:
             _raise(st.status, inp, st, wk)
         if progress is not None:
@@ -343,9 +357,9 @@ def run_coupled(inputs: CoupledInputs, progress: Progress | None = None, *,
     time = np.arange(n_out) * every * h
     info = {"dofs": int(inp.track.n_dofs), "half_bandwidth": int(bw), "time_step": float(h),
             "steps": int(n_steps), "record_every": every, "static_iterations": int(iterations),
-            "wall_time": float(clock.perf_counter() - wall0), "integrator": "zhai",
+            "wall_time": float(clock.perf_counter() - wall0), "integrator": inp.integrator,
             "newton_iterations": int(st.status[3]), "contact_jacobians": int(st.status[2]),
-            "contact_switch_steps": int(st.status[4])}
+            "contact_switch_steps": int(st.status[4]), **counts()}
     return CoupledResult(time=time, vehicle_q=R.q, vehicle_qdd=R.qdd,
                          car_x=inp.x_start + inp.speed * time, wheels=R.wheels,
                          sensor_u=R.sensor_u, sensor_v=R.sensor_v, sensor_a=R.sensor_a,
