@@ -38,7 +38,8 @@ from fstcheck.solve.spatial.coupled_car_contact import car_contact_solve
 from fstcheck.solve.spatial.coupled_contact import excitation_under_wheels, update_wheels
 from fstcheck.solve.spatial.coupled_kernel import (FAIL_LEFT_TRACK, FAIL_NONFINITE, _finite,
                                                    contact_flexibility, locate_wheels,
-                                                   shift_window, track_correct, track_predictor)
+                                                   shift_window, track_correct, track_predictor,
+                                                   vehicle_acceleration)
 from fstcheck.solve.spatial.coupled_record import record
 from fstcheck.solve.spatial.rigid_kernel import _row, add_wheelset_forces
 
@@ -191,22 +192,24 @@ def car_predict(V, cn, st, n, h):
 
 
 @njit(cache=True)
-def car_correct(V, cn, st, h):
-    """q = q* + K_inv E Q, the Newmark update of qd, qdd, and F = F0 + kappa b q (into st)."""
+def car_correct(n, V, cn, st, wk, h):
+    """q = q* + K_inv E Q, qd by Newmark's rule, F = F0 + kappa b q, and qdd at t_n+1 from the
+    equations of motion (:func:`.coupled_kernel.vehicle_acceleration`; equal to Newmark's
+    a0 (q - q_n) - a2 qd_n - qdd_n, whose recursion would accumulate the rounding of q times
+    4/h^2 from step to step), into st."""
     B_m = V[3]
-    a0, a1, a2 = 4.0 / (h * h), 2.0 / h, 4.0 / h
+    a1 = 2.0 / h
     n_f = cn.wdofs.shape[0]
-    q, qd, qdd = st.q, st.qd, st.qdd
+    q, qd = st.q, st.qd
     for i in range(q.shape[0]):
         s = cn.q_star[i]
         for k in range(n_f):
             s += cn.K_inv[i, cn.wdofs[k]] * cn.x[n_f + k]
-        an = a0 * (s - cn.q_n[i]) - a2 * cn.qd_n[i] - qdd[i]
-        qd[i] = cn.qd_n[i] + 0.5 * h * (qdd[i] + an)
-        qdd[i] = an
+        qd[i] = a1 * (s - cn.q_n[i]) - cn.qd_n[i]
         q[i] = s
     for j in range(B_m.shape[0]):
         st.F[j] = cn.F0[j] + a1 * cn.half_c[j] * (B_m[j] @ q)
+    vehicle_acceleration(V, q, qd, st.F, n + 1, st, wk, st.qdd)
 
 
 @njit(cache=True)
@@ -237,7 +240,7 @@ def car_step(n, V, C, cn, st, wk, h):
             cn.count[0] += 1
             break
         refactor(V, cn)
-    car_correct(V, cn, st, h)
+    car_correct(n, V, cn, st, wk, h)
     return 0
 
 
