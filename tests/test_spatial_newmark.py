@@ -124,14 +124,15 @@ def bounce_mode(system) -> tuple[float, np.ndarray]:
     return float(np.sqrt(w2[k]) / (2 * np.pi)), mode
 
 
-def free_vibration(system, h: float, duration: float, amplitude: float):
+def free_vibration(system, h: float, duration: float, amplitude: float,
+                   integrator: str = "newmark"):
     """The car at 20 m/s on flat rails of the seed 002 track, started from its static state
     with the car body ``amplitude`` m into its bounce mode; (static q, result)."""
     speed = 20.0
     inp = CoupledInputs(track=seed002_track(40.0 + speed * duration), vehicle=system,
                         layer=s1002_layer(0.43), speed=speed, time_step=h, duration=duration,
                         x_start=15.0, excitation=flat_excitation(-5.0, 60.0 + speed * duration),
-                        record_every=1, integrator="newmark")
+                        record_every=1, integrator=integrator)
     q_static = run_coupled(replace(inp, duration=h)).vehicle_q[0]
     _, mode = bounce_mode(system)
     return q_static, run_coupled(replace(inp, q0=q_static + amplitude * mode))
@@ -165,3 +166,36 @@ def test_free_bounce_of_the_undamped_car_is_at_its_analytic_frequency_and_does_n
     assert f == pytest.approx(f_held, rel=5e-4)
     assert max(halves) <= 5e-3
     assert min(halves) >= 0.98 * 5e-3
+
+
+@pytest.mark.slow
+def test_emergency_springs_engaged_in_the_bounce_keep_newmarks_relation_and_zhais_path():
+    """The undamped bounce of the last test (5 mm, 1.5 s) with the emergency springs' free play
+    cut from 36 mm to 2 mm, so that they engage (13.7 MN/m) in every downward half-cycle: the
+    bump stops are exact on their branch (the step repeated on a change), so the recorded
+    states satisfy the average-acceleration relation q_n+1 - 2 q_n + q_n-1 = h^2/4 (qdd_n+1 +
+    2 qdd_n + qdd_n-1), qdd from the equations of motion with the stop's force at q_n+1, to
+    2e-10 of h^2 max|qdd| over all DOFs (measured 2.2e-11 at h = 1e-3 s; Zhai's path does not:
+    2.5e-2), and the
+    car body's path agrees with Zhai's at h = 2.5e-4 s within 3 % of the amplitude at
+    h = 1e-3 s (measured 1.5 %) and 0.3 % at h = 2.5e-4 s (measured 0.14 %)."""
+    system = undamped(system_from_vehicle(crh6()))
+    gap = np.where(system.stop_compression_only, 2e-3, system.stop_clearance)
+    stopped = replace(system, stop_clearance=gap)
+    iz = dof("car_body", 1, "vertical")
+    runs = {(k, h): free_vibration(stopped, h, 1.5, 5e-3, k)[1]
+            for k, h in (("newmark", 1e-3), ("newmark", 2.5e-4), ("zhai", 2.5e-4))}
+    coarse = runs["newmark", 1e-3]
+    q, a, h = coarse.vehicle_q, coarse.vehicle_qdd, 1e-3
+    engaged = (q @ stopped.stop_rows.T - stopped.stop_reference > gap).sum(axis=0)
+    relation = (q[2:] - 2 * q[1:-1] + q[:-2]) - h * h / 4 * (a[2:] + 2 * a[1:-1] + a[:-2])
+    relation = np.max(np.abs(relation)) / (h * h * np.max(np.abs(a)))
+    ref = runs["zhai", 2.5e-4]
+    paths = {k: np.max(np.abs(np.interp(ref.time, r.time, r.vehicle_q[:, iz]) - ref.vehicle_q[:, iz]))
+             / 5e-3 for k, r in runs.items()}
+    print(f"engaged steps per stop {engaged}, Newmark relation {relation:.1e}, paths {paths}, "
+          f"stop branch steps {coarse.info['stop_branch_steps']}")
+    assert engaged[stopped.stop_compression_only].min() > 100
+    assert relation < 2e-10
+    assert paths["newmark", 1e-3] < 0.03
+    assert paths["newmark", 2.5e-4] < 3e-3
