@@ -28,25 +28,27 @@ import numpy as np
 import scipy.sparse as sp
 
 from fstcheck.errors import CaseError
-from fstcheck.track.assemble import FREE_FREE_ROOT_1, _add_beam, _add_rail, _add_slabs, _place, \
-    _Track, centred_offsets
+from fstcheck.track.assemble import FREE_FREE_ROOT_1, _add_beam, _add_rail, _add_slabs, \
+    _add_viaduct, _place, _Track, centred_offsets
 from fstcheck.track.curve_dynamics import rail_centre_distance
-from fstcheck.track.dofs import RAIL, SLAB, DofLayout, MatrixBuilder
+from fstcheck.track.dofs import BRIDGE, RAIL, SLAB, DofLayout, MatrixBuilder
 from fstcheck.track.spatial_elements import (fastener_matrix, fastener_motion, isolator_matrix,
-                                             rectangle_torsion_constant, section_point,
+                                             isolator_motion, rectangle_torsion_constant,
                                              shear_modulus, torsion_mass, torsion_stiffness)
 from fstcheck.track.spatial_system import ElementForces, SpatialTrackGeometry, SpatialTrackSystem
 from fstcheck.track.spec import TrackSpec
 
-__all__ = ["build_spatial_track", "SPATIAL_DOFS", "RAIL_LEFT", "RAIL_RIGHT", "SLAB"]
+__all__ = ["build_spatial_track", "SPATIAL_DOFS", "RAIL_LEFT", "RAIL_RIGHT", "SLAB", "GIRDER"]
 
-#: Layer ids: the left rail is the vertical model's rail layer; the right rail a layer of its own.
-RAIL_LEFT, RAIL_RIGHT = RAIL, 3
+#: Layer ids: the left rail is the vertical model's rail layer; the right rail a layer of its own;
+#: the viaduct girder the vertical model's bridge layer.
+RAIL_LEFT, RAIL_RIGHT, GIRDER = RAIL, 3, BRIDGE
 _RAIL_DIRS = {"vertical": ("w", "theta"), "lateral": ("v", "psi"), "torsion": ("phi",)}
 _SLAB_DIRS = {"vertical": ("w", "theta"), "lateral": ("v", "psi"), "roll": ("phi",)}
 #: Node DOFs: w (m, down), theta = dw/dx, v (m, right), psi = dv/dx (yaw), phi (rad, roll).
-SPATIAL_DOFS = DofLayout({RAIL_LEFT: _RAIL_DIRS, RAIL_RIGHT: _RAIL_DIRS, SLAB: _SLAB_DIRS})
-_LAYERS = {RAIL_LEFT: "rail_left", RAIL_RIGHT: "rail_right", SLAB: "slab"}
+SPATIAL_DOFS = DofLayout({RAIL_LEFT: _RAIL_DIRS, RAIL_RIGHT: _RAIL_DIRS, SLAB: _SLAB_DIRS,
+                          GIRDER: _RAIL_DIRS})
+_LAYERS = {RAIL_LEFT: "rail_left", RAIL_RIGHT: "rail_right", SLAB: "slab", GIRDER: "girder"}
 _SECTION = ("w", "v", "phi")
 
 
@@ -184,11 +186,11 @@ def _add_fasteners(b: MatrixBuilder, t: _Track, g: SpatialTrackGeometry, right: 
     return out
 
 
-def _isolator_rows(t: _Track, g: SpatialTrackGeometry) -> list[tuple[float, int, tuple, float,
-                                                                     float, float, float]]:
-    """(x, slab node, lateral positions, k_z, c_z, k_y, c_y) of every support row and side
-    isolator group: ``_add_slabs`` lists per slab its rows, then (with side isolators) the two
-    slab ends."""
+def _isolator_rows(t: _Track, g: SpatialTrackGeometry) -> list[tuple[float, int, int, tuple,
+                                                                     float, float, float, float]]:
+    """(x, slab node, girder node (-1: rigid foundation), lateral positions, k_z, c_z, k_y, c_y)
+    of every support row and side isolator group: ``_add_slabs`` lists per slab its rows, then
+    (with side isolators) the two slab ends; ``_add_viaduct`` sets the girder nodes."""
     spec, sup = t.spec, t.spec.support
     n_rows = len(centred_offsets(spec.slab.length, sup.spacing, sup.end_offset))
     side = bool(spec.side_isolator_stiffness or spec.side_isolator_damping)
@@ -200,30 +202,75 @@ def _isolator_rows(t: _Track, g: SpatialTrackGeometry) -> list[tuple[float, int,
     ends = ("side_isolator_lateral_positions", spec.side_isolator_lateral_stiffness or 0.0,
             spec.side_isolator_lateral_damping or 0.0)
     out = []
-    for i, (x, node, _, k, c) in enumerate(t.isolators):
+    for i, (x, node, bottom, k, c) in enumerate(t.isolators):
         key, k_y, c_y = row if i % per_slab < n_rows else ends
         ys = getattr(g, key)
         if not ys:
             raise CaseError("the spatial track needs the lateral positions (m) of the isolators",
                             key=key)
-        out.append((x, node, ys, k, c, k_y, c_y))
+        out.append((x, node, bottom, ys, k, c, k_y, c_y))
     return out
 
 
+def _add_points(b: MatrixBuilder, out: _ForceRows, x: float, nodes: tuple[int, int],
+                ys: tuple[float, ...], depths: tuple[float, float | None],
+                rates: tuple[float, float, float, float]) -> None:
+    """A group of isolators (or bearings) of rates (k_z, c_z, k_y, c_y) shared equally among
+    its lateral positions ``ys`` (m) at x (m): between the carried node ``nodes[0]`` (its force
+    point ``depths[0]`` m below the section's axis) and the carrying girder node ``nodes[1]``
+    (``depths[1]`` m; node -1: the rigid foundation)."""
+    top, bottom = nodes
+    n = len(ys)
+    k, c, k_y, c_y = rates
+    values = {"K": np.array([k / n, k_y / n, 0.0]), "C": np.array([c / n, c_y / n, 0.0])}
+    for y in ys:
+        base = None if bottom < 0 else (y, depths[1])
+        dofs = _section(b, top) + ([] if bottom < 0 else _section(b, bottom))
+        for key, v in values.items():
+            b.add(key, dofs, isolator_matrix(v[0], v[1], (y, depths[0]), base))
+        out.add(x, y, "", dofs, isolator_motion((y, depths[0]), base), values)
+
+
 def _add_isolators(b: MatrixBuilder, t: _Track, g: SpatialTrackGeometry) -> _ForceRows:
-    """Isolators under each slab at their lateral positions to the rigid foundation, the group's
-    rates shared equally (their own rotational stiffness neglected); returns their force rows."""
-    depth = t.spec.slab.thickness / 2 if g.isolator_depth is None else g.isolator_depth
+    """Isolators under each slab at their lateral positions to the rigid foundation or the
+    girder below (the same force point in the girder's section: ``slab_underside_height`` +
+    thickness/2 - depth above its axis), the group's rates shared equally (their own rotational
+    stiffness neglected); returns their force rows."""
+    half = t.spec.slab.thickness / 2
+    depth = half if g.isolator_depth is None else g.isolator_depth
+    girder_depth = None if g.girder is None else -(g.girder.slab_underside_height + half - depth)
     out = _ForceRows(("vertical", "lateral"))
-    for x, node, ys, k, c, k_y, c_y in _isolator_rows(t, g):
-        n = len(ys)
-        rates = {"K": np.array([k / n, k_y / n, 0.0]), "C": np.array([c / n, c_y / n, 0.0])}
-        for y in ys:
-            dofs = _section(b, node)
-            B = section_point(y, depth)
-            for key, values in rates.items():
-                b.add(key, dofs, isolator_matrix(values[0], values[1], (y, depth)))
-            out.add(x, y, "", dofs, B, rates)
+    for x, node, bottom, ys, k, c, k_y, c_y in _isolator_rows(t, g):
+        _add_points(b, out, x, (node, bottom), ys, (depth, girder_depth), (k, c, k_y, c_y))
+    return out
+
+
+def _add_girders(b: MatrixBuilder, t: _Track, g: SpatialTrackGeometry) -> _ForceRows:
+    """The viaduct: the vertical model's spans (``_add_viaduct``: mesh at the slab nodes above,
+    <= 1 m, vertical Hermite beams, a bearing at each span end, the isolators set onto the
+    girder) plus lateral bending and torsion of each span (loss factor at its first simply
+    supported lateral mode, omega = (pi/L)^2 sqrt(EI_z/m) (Blevins 1979, Table 8-1), and first
+    torsional mode of the shaft held against roll at both ends, omega = (pi/L) sqrt(GJ/(rho I_p))
+    (wave equation GJ phi'' = rho I_p phi_tt, phi = 0 at x = 0, L)), and the bearings at
+    their lateral positions with vertical and lateral rates (lateral force at ``bearing_depth``
+    below the girder's centroid) to the rigid piers. Returns the bearings' force rows."""
+    via, gs = t.spec.viaduct, g.girder
+    if gs is None:
+        raise CaseError("the spatial track on a viaduct needs the girder's lateral bending, "
+                        "torsion and bearing data", key="foundation.lateral_second_moment")
+    _add_viaduct(b, t)
+    m, L = via.mass_per_length, via.span
+    w_lat = (math.pi / L) ** 2 * math.sqrt(gs.lateral_bending_stiffness / m)
+    w_tor = math.pi / L * math.sqrt(gs.torsion_stiffness / gs.polar_inertia)
+    for ids, pts in t.bridge:
+        _add_beam(b, ids, pts, gs.lateral_bending_stiffness, m, via.loss_factor, w_lat,
+                  direction="lateral", layer=GIRDER)
+        _add_torsion(b, ids, pts, gs.torsion_stiffness, gs.polar_inertia, via.loss_factor, w_tor,
+                     GIRDER)
+    out = _ForceRows(("vertical", "lateral"))
+    for x, node, _, k, c in t.bearings:
+        _add_points(b, out, x, (node, -1), gs.bearing_lateral_positions, (gs.bearing_depth, None),
+                    (k, c, gs.bearing_lateral_stiffness, gs.bearing_lateral_damping))
     return out
 
 
@@ -235,8 +282,8 @@ def build_spatial_track(spec: TrackSpec, min_length: float,
     whole cells as in the vertical model."""
     if spec.rails != 2:
         raise ValueError("build_spatial_track needs the whole track (TrackSpec.rails = 2)")
-    if spec.viaduct is not None:
-        raise CaseError("the spatial track does not model a viaduct deck yet", key="foundation.type")
+    if spec.viaduct is not None and spec.slab is None:
+        raise CaseError("the spatial track models a viaduct under a slab bed only", key="track.type")
     if spec.slab is not None and spec.support.kind != "discrete":
         raise CaseError("the spatial track models discrete isolators only", key="track.support.kind")
     s = rail_centre_distance(spec.gauge) if geometry.rail_centre_distance is None \
@@ -246,21 +293,31 @@ def build_spatial_track(spec: TrackSpec, min_length: float,
     t = _place(spec, min_length)
     right = _add_rails(b, t, geometry)
     isolators = _ForceRows(("vertical", "lateral"))
+    bearings = None
     if spec.slab is not None:
         _add_slabs(b, t)
         _add_slab_directions(b, t, geometry)
+        if spec.viaduct is not None:
+            bearings = _add_girders(b, t, geometry)
         isolators = _add_isolators(b, t, geometry)
     fasteners = _add_fasteners(b, t, geometry, right, rail_y)
     mats, first = b.finish()
     n = mats["K"].shape[0]
     nodes = {RAIL_LEFT: t.rail_nodes, RAIL_RIGHT: right, SLAB: [i for ids in t.slab_ids for i in ids]}
-    dof_map = {_LAYERS[layer]: {name: first[np.asarray(ids, int)] + b.layout.local(layer, name)
-                                for name in b.layout.names(layer)} for layer, ids in nodes.items()}
-    slab_dofs = [{name: first[np.asarray(ids, int)] + b.layout.local(SLAB, name)
-                  for name in b.layout.names(SLAB)} for ids in t.slab_ids]
+    if t.bridge:
+        nodes[GIRDER] = [i for ids, _ in t.bridge for i in ids]
+
+    def dofs_of(layer: int, ids: list[int]) -> dict[str, np.ndarray]:
+        return {name: first[np.asarray(ids, int)] + b.layout.local(layer, name)
+                for name in b.layout.names(layer)}
+
+    dof_map = {_LAYERS[layer]: dofs_of(layer, ids) for layer, ids in nodes.items()}
     return SpatialTrackSystem(
         spec=spec, geometry=geometry, length=t.length, M=mats["M"], C=mats["C"], K=mats["K"],
         layout=b.layout, dof_map=dof_map, rail_x=t.rail_x, slab_x=list(t.slab_x),
-        slab_dofs=slab_dofs, fastener_x=np.asarray(t.fast_x), isolator_x=np.array(isolators.x),
-        rail_y=rail_y, fasteners=fasteners.finish(first, n), isolators=isolators.finish(first, n),
-        notes=list(t.notes), period=t.period, n_cells=t.n_cells)
+        slab_dofs=[dofs_of(SLAB, ids) for ids in t.slab_ids], fastener_x=np.asarray(t.fast_x),
+        isolator_x=np.array(isolators.x), rail_y=rail_y, fasteners=fasteners.finish(first, n),
+        isolators=isolators.finish(first, n), notes=list(t.notes), period=t.period,
+        n_cells=t.n_cells, girder_x=[pts for _, pts in t.bridge],
+        girder_dofs=[dofs_of(GIRDER, ids) for ids, _ in t.bridge],
+        bearings=None if bearings is None else bearings.finish(first, n))

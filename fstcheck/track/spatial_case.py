@@ -12,7 +12,11 @@ adds what the spatial model needs beyond it. This module reads those values from
 * fastener roll rates from the vertical rates and the rail foot width (:func:`pad_roll_rate`);
 * isolator lateral positions from ``per_row`` and the slab width (:func:`strip_centre_positions`),
   side isolators on the slab's side faces (:func:`side_face_positions`);
-* the isolators' lateral force at ``lateral_force_height`` above the slab underside.
+* the isolators' lateral force at ``lateral_force_height`` above the slab underside;
+* on a viaduct (``foundation``) the girder's lateral bending E I_z, torsion G J with
+  G = E/(2(1 + nu)), roll inertia rho I_p (I_p = ``polar_second_moment`` or I_y + I_z, the polar
+  moment about the centroid by the perpendicular-axis theorem), and the bearings' lateral rates,
+  positions and depth (:func:`girder_section`).
 
 Units SI: m, kg, N m/rad, N m s/rad, N m^2.
 """
@@ -21,7 +25,7 @@ from __future__ import annotations
 from typing import Any
 
 from fstcheck.errors import CaseError
-from fstcheck.track.spatial_system import SpatialTrackGeometry
+from fstcheck.track.spatial_system import GirderSection, SpatialTrackGeometry
 
 #: why a missing value is needed, in the error message
 _WHY = "needed by the spatial track model"
@@ -130,6 +134,39 @@ def _isolator_values(track: Any, file: str | None) -> dict[str, Any]:
     return out
 
 
+def girder_section(foundation: Any, file: str | None = None) -> GirderSection:
+    """The :class:`GirderSection` of a validated ``[foundation]`` table of type "viaduct" (SI):
+    E I_z from ``lateral_second_moment``, G J from ``torsion_constant`` with
+    G = E/(2(1 + nu)) (``poisson_ratio``), rho I_p from ``density`` and ``polar_second_moment``
+    (default ``second_moment`` + ``lateral_second_moment``: I_p = I_y + I_z about the centroid,
+    the perpendicular-axis theorem), the bearings' lateral data (``bearing_lateral_damping``
+    default 0). A missing required key raises :class:`CaseError` naming it (exit 2)."""
+    fd = foundation
+
+    def need(name: str, hint: str = "") -> Any:
+        return _required(getattr(fd, name), f"foundation.{name}", file, hint)
+
+    lateral = need("lateral_second_moment")
+    polar = fd.polar_second_moment if fd.polar_second_moment is not None \
+        else fd.second_moment + lateral
+    E = fd.youngs_modulus
+    positions = fd.bearing_lateral_positions
+    if positions is None:
+        raise CaseError(f"missing required key ({_WHY}: the lateral positions of a span end's "
+                        "bearings)", file=file, key="foundation.bearing_lateral_positions")
+    try:
+        return GirderSection(
+            lateral_bending_stiffness=E * lateral,
+            torsion_stiffness=E / (2.0 * (1.0 + fd.poisson_ratio)) * need("torsion_constant"),
+            polar_inertia=fd.density * polar, bearing_lateral_positions=tuple(positions),
+            bearing_lateral_stiffness=need("bearing_lateral_stiffness"),
+            bearing_lateral_damping=float(fd.bearing_lateral_damping or 0.0),
+            bearing_depth=need("bearing_depth"),
+            slab_underside_height=need("slab_underside_height"))
+    except CaseError as err:
+        raise CaseError(err.message, file=file, key=err.key) from None
+
+
 def spatial_track_geometry(case: Any, file: str | None = None) -> SpatialTrackGeometry:
     """The :class:`SpatialTrackGeometry` of a validated case (its ``track`` table, SI values).
 
@@ -145,4 +182,7 @@ def spatial_track_geometry(case: Any, file: str | None = None) -> SpatialTrackGe
     values.update(_fastener_roll(track.fastener, track.rail.foot_width, file))
     if track.type != "monolithic":
         values.update(_isolator_values(track, file))
+    foundation = getattr(case, "foundation", None)
+    if foundation is not None and foundation.type == "viaduct":
+        values["girder"] = girder_section(foundation, file)
     return SpatialTrackGeometry(**values)

@@ -127,9 +127,21 @@ def fastener_motion(foot_depth: float, slab_point: tuple[float, float] | None) -
     return relative_motion(section_point(0.0, foot_depth), slab)
 
 
-def isolator_matrix(vertical: float, lateral: float, arm: tuple[float, float]) -> np.ndarray:
-    """Isolator (steel spring or rubber bearing) under the slab to a rigid foundation (3x3 on the
-    slab's (w, v, phi)): ``vertical`` and ``lateral`` rate (N/m or N s/m) acting at ``arm`` (y, z)
-    in m from the slab centroid (its lateral position and the depth below the centroid where its
-    lateral force acts). Its own rotational stiffness is neglected."""
-    return point_connection(section_point(*arm), None, np.array([vertical, lateral, 0.0]))
+def isolator_matrix(vertical: float, lateral: float, arm: tuple[float, float],
+                    base: tuple[float, float] | None = None) -> np.ndarray:
+    """Isolator (steel spring or rubber bearing) under the slab, or a girder's bearing:
+    ``vertical`` and ``lateral`` rate (N/m or N s/m) acting at ``arm`` (y, z) in m from the
+    carried section's reference axis (its lateral position and the depth below the axis where
+    its lateral force acts). ``base`` None: on a rigid foundation (3x3 on the carried section's
+    (w, v, phi)); else the same point's arm (y, z) in m from the carrying section's axis (a
+    viaduct girder under the slab; 6x6 on (w, v, phi) of both). Its own rotational stiffness is
+    neglected."""
+    return point_connection(section_point(*arm), None if base is None else section_point(*base),
+                            np.array([vertical, lateral, 0.0]))
+
+
+def isolator_motion(arm: tuple[float, float], base: tuple[float, float] | None = None
+                    ) -> np.ndarray:
+    """:func:`relative_motion` of an isolator or bearing of :func:`isolator_matrix` (``arm``,
+    ``base`` (y, z) in m)."""
+    return relative_motion(section_point(*arm), None if base is None else section_point(*base))

@@ -35,6 +35,49 @@ def _check(name: str, value: float | None, minimum: float = 0.0, strict: bool = 
 
 
 @dataclass(frozen=True)
+class GirderSection:
+    """What the spatial model needs of a viaduct girder beyond the vertical model's
+    :class:`fstcheck.track.spec.ViaductSpec` (whole deck, SI).
+
+    ``lateral_bending_stiffness`` E I_z (N m^2) about the vertical axis; ``torsion_stiffness``
+    G J (N m^2, St Venant); ``polar_inertia`` rho I_p (kg m) about the girder's centroid per
+    length; ``bearing_lateral_positions`` (m, y of each bearing of a span end, from the track
+    centre line, which lies above the girder's centre line); ``bearing_lateral_stiffness`` and
+    ``bearing_lateral_damping`` (N/m, N s/m) of a span end's bearings together, shared equally
+    among them as the vertical ``bearing_stiffness`` and ``bearing_damping`` are;
+    ``bearing_depth`` (m): the bearings' seat (where their lateral force acts) below the girder's
+    centroid; ``slab_underside_height`` (m): the slab underside above the girder's centroid (the
+    girder's top above its centroid plus the isolators' installed height). Reference axis: the
+    centroid, the shear centre on it (a section symmetric about its vertical axis; the vertical
+    offset of the shear centre neglected).
+    """
+
+    lateral_bending_stiffness: float
+    torsion_stiffness: float
+    polar_inertia: float
+    bearing_lateral_positions: tuple[float, ...]
+    bearing_lateral_stiffness: float
+    bearing_lateral_damping: float = 0.0
+    bearing_depth: float = 0.0
+    slab_underside_height: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("lateral_bending_stiffness", "torsion_stiffness", "polar_inertia",
+                     "bearing_lateral_stiffness"):
+            _check(name, getattr(self, name), strict=True)
+        for name in ("bearing_lateral_damping", "bearing_depth", "slab_underside_height"):
+            _check(name, getattr(self, name))
+        ys = self.bearing_lateral_positions
+        if not all(math.isfinite(y) for y in ys):
+            raise CaseError(f"expected finite positions (m), got {ys!r}",
+                            key="foundation.bearing_lateral_positions")
+        if len(set(ys)) < 2:
+            raise CaseError("the spatial model needs the bearings of a span end at two or more "
+                            f"different lateral positions (they carry the girder's torsion), got "
+                            f"{list(ys)!r}", key="foundation.bearing_lateral_positions")
+
+
+@dataclass(frozen=True)
 class SpatialTrackGeometry:
     """Cross-section data of the spatial track (SI).
 
@@ -51,7 +94,8 @@ class SpatialTrackGeometry:
     ``rail_centre_distance`` (m, None = from the gauge,
     :func:`fstcheck.track.curve_dynamics.rail_centre_distance`); ``rail_lateral_shear_stiffness``
     kappa_y G A (N) of the rail's lateral bending, None = Euler-Bernoulli, and
-    ``rail_lateral_rotary_inertia`` rho I_z (kg m) for the Timoshenko option.
+    ``rail_lateral_rotary_inertia`` rho I_z (kg m) for the Timoshenko option; ``girder`` the
+    viaduct girder's lateral, torsion and bearing data (None: no viaduct).
     """
 
     rail_foot_depth: float
@@ -67,6 +111,7 @@ class SpatialTrackGeometry:
     rail_centre_distance: float | None = None
     rail_lateral_shear_stiffness: float | None = None
     rail_lateral_rotary_inertia: float = 0.0
+    girder: GirderSection | None = None
 
     def __post_init__(self) -> None:
         for name in ("rail_foot_depth", "rail_head_height", "fastener_roll_stiffness",
@@ -124,7 +169,9 @@ class SpatialTrackSystem:
     (layers ``rail_left``, ``rail_right``, ``slab``; DOFs of :attr:`layout`); ``rail_x`` the rail
     node positions (both rails), ``slab_x`` per slab the node positions, ``fastener_x`` and
     ``isolator_x`` the element positions (m); ``fasteners`` (vertical, lateral, roll; both rails)
-    and ``isolators`` (vertical, lateral) recover the element forces.
+    and ``isolators`` (vertical, lateral) recover the element forces. On a viaduct also the
+    layer ``girder``: ``girder_x`` and ``girder_dofs`` per span its node positions and DOFs, and
+    ``bearings`` (vertical, lateral; None without a viaduct).
     """
 
     spec: TrackSpec
@@ -146,6 +193,9 @@ class SpatialTrackSystem:
     notes: list[str] = field(default_factory=list)
     period: float = 0.0  # cell length (m): one slab + joint gap, or one fastener spacing
     n_cells: int = 0
+    girder_x: list[np.ndarray] = field(default_factory=list)
+    girder_dofs: list[dict[str, np.ndarray]] = field(default_factory=list)
+    bearings: ElementForces | None = None
 
     @property
     def n_dofs(self) -> int:
