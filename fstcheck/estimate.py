@@ -13,8 +13,10 @@ out-of-memory kill. Only the case values are used (no model is built, no solver 
   moving window of 3 + 2 margins + train + one cell where :func:`fstcheck.model.use_moving_window`
   chooses it (the model's rule itself);
 * DOFs: two per FE node; rail nodes ``run.rail_elements_per_span`` per fastener spacing; slab
-  nodes at the ends, the middle, the fasteners and the discrete isolators; deck nodes as many
-  as slab nodes (viaduct);
+  nodes at the ends, the middle, the fasteners and the discrete isolators (:func:`nodes_per_cell`);
+  deck nodes as many as slab nodes (viaduct); conditions that
+  :func:`fstcheck.pipeline.resolve_model` gives to the spatial model: its track, five DOFs per
+  node and cost (:mod:`fstcheck.solve.spatial.work`), from the same node count;
 * wall time: steps x (A + C x DOFs), A and C calibrated on the machine below;
 * memory: the records as the solver keeps them (:mod:`fstcheck.solve.time.record_sink`): every
   channel at the full rate x 8 B x :data:`RECORD_COPIES` (the channel arrays and the assessment's
@@ -37,12 +39,14 @@ import math
 from dataclasses import dataclass, replace
 from typing import Sequence
 
+from fstcheck.case.geometry import fastener_offsets, isolator_offsets
 from fstcheck.errors import CaseError
 from fstcheck.model import use_moving_window
+from fstcheck.solve.spatial.work import spatial_track_extent, spatial_work
 
 __all__ = ["WorkEstimate", "estimate_condition", "estimate_case", "check_work_size",
            "MAX_WALL_TIME_S", "MAX_MEMORY_BYTES", "default_time_step", "format_duration",
-           "FULL_RECORD_BYTES", "REDUCED_RATE_HZ", "reduction_factor"]
+           "FULL_RECORD_BYTES", "REDUCED_RATE_HZ", "reduction_factor", "nodes_per_cell"]
 
 #: refuse (without --force) work estimated beyond one hour ...
 MAX_WALL_TIME_S = 3600.0
@@ -133,10 +137,13 @@ def _shortest_wavelength(irr: dict) -> float | None:
 
 
 def _train_length(vehicle) -> float:
-    """Leading to trailing wheel (m): (cars - 1) car spacing + bogie centres + wheelbase."""
+    """Leading to trailing wheel (m): (cars - 1) car spacing + bogie centres + wheelbase, in the
+    floating-point operations of fstcheck.vehicle.vertical.vertical_vehicle (``length``)."""
     cars = int(getattr(vehicle, "cars", 1) or 1)
     spacing = float(getattr(vehicle, "car_spacing", None) or 0.0)
-    return (cars - 1) * spacing + vehicle.bogie_centre_spacing + vehicle.wheelbase
+    lc, lt = vehicle.bogie_centre_spacing / 2, vehicle.wheelbase / 2
+    last_car_centre = -(cars - 1) * spacing - (lc + lt)
+    return -(last_car_centre + -lc + -lt)
 
 
 def _bed(case) -> str:
@@ -150,53 +157,52 @@ def _cell(case) -> float:
     return s if case.track.type == "monolithic" else case.track.slab.length + case.track.slab.gap
 
 
-def _offsets(length: float, spacing: float, end_offset: float | None = None) -> list[float]:
-    """Positions (m from the slab start) of items at ``spacing``, centred unless ``end_offset``
-    (the layout rule of the case format for fasteners and isolators on a slab)."""
-    n = max(round(length / spacing), 1)
-    first = (length - (n - 1) * spacing) / 2
-    if end_offset is not None:
-        first = end_offset
-        n = math.floor((length - 2 * end_offset) / spacing + 1e-9) + 1
-    return [first + k * spacing for k in range(n)]
-
-
-def _nodes_per_cell(case) -> tuple[float, float]:
-    """(rail nodes, slab nodes) per cell of the FE mesh. Rail: nodes at the cell ends and the
-    fasteners, ``n_e`` elements per full fastener spacing (at least one per interval). Slab:
-    nodes at the ends, the middle, the fasteners and the discrete isolators, intervals longer
-    than a fastener spacing subdivided."""
+def nodes_per_cell(case) -> tuple[int, int]:
+    """(rail nodes, slab nodes) per cell of the FE mesh of both models (the placement of
+    fstcheck.track.assemble._place and the meshes of ``_add_rail`` and ``_add_slabs``). Rail:
+    nodes at the cell ends and the fasteners, ``n_e`` = ``run.rail_elements_per_span`` elements
+    per full fastener spacing (at least one per interval); the node at the cell's start counts
+    in the cell. Slab: nodes at the ends, the middle, the fasteners and the discrete isolators,
+    intervals longer than a fastener spacing subdivided. Fasteners and isolators placed by
+    :mod:`fstcheck.case.geometry` (the case format's rule)."""
     track = case.track
     s = track.fastener.spacing
-    n_e = int(case.run.rail_elements_per_span or 2)
+    n_e = max(int(case.run.rail_elements_per_span or 2), 1)
     if track.type == "monolithic":
-        return 2.0 * max(round(n_e / 2), 1), 0.0
+        return 2 * max(round(n_e / 2), 1), 0
     length = track.slab.length
     gap = track.slab.gap
-    rail_x = sorted({0.0, length + gap, *(gap / 2 + x for x in _offsets(length, s))})
+    rail_x = sorted({0.0, length + gap, *(gap / 2 + x for x in fastener_offsets(length, s))})
     rail = sum(max(round(n_e * (b - a) / s), 1) for a, b in zip(rail_x[:-1], rail_x[1:]))
-    points = {0.0, length, length / 2, *_offsets(length, s)}
+    points = {0.0, length, length / 2, *fastener_offsets(length, s)}
     sup = track.support
     if sup.kind == "discrete":
-        points.update(_offsets(length, sup.spacing, sup.end_offset))
+        points.update(isolator_offsets(length, sup.spacing, sup.end_offset))
     xs = sorted({round(x, 6) for x in points})
     nodes = 1 + sum(max(math.ceil((b - a) / s - 1e-9), 1) for a, b in zip(xs[:-1], xs[1:]))
-    return float(rail), float(nodes)
+    return int(rail), int(nodes)
+
+
+def _margin(case) -> float:
+    """End margin (m): ``run.track_margin``, else 20 m or 1.5 spans on a viaduct, whichever is
+    larger (fstcheck.model.default_margin)."""
+    if case.run.track_margin:
+        return case.run.track_margin
+    if _bed(case) == "viaduct":
+        return max(DEFAULT_MARGIN_M, 1.5 * case.foundation.span)
+    return DEFAULT_MARGIN_M
 
 
 def _track(case, travel: float) -> tuple[float, bool]:
     """(model length in m, moving window used) for ``travel`` = train + lead-in + distance (m)."""
-    run = case.run
-    bed = _bed(case)
-    margin = run.track_margin
-    if not margin:
-        margin = max(DEFAULT_MARGIN_M, 1.5 * case.foundation.span) if bed == "viaduct" else DEFAULT_MARGIN_M
+    margin = _margin(case)
     period = _cell(case)
     full = math.ceil((2 * margin + travel) / period) * period
     rear = margin + math.ceil((WINDOW_MARGINS[0] - 1) * margin / period - 1e-9) * period
     window = rear + WINDOW_MARGINS[1] * margin + _train_length(case.vehicle) + period
     window = math.ceil(window / period) * period
-    if use_moving_window(getattr(run, "moving_window", None), bed == "viaduct", period, window, full):
+    if use_moving_window(getattr(case.run, "moving_window", None), _bed(case) == "viaduct",
+                         period, window, full):
         return window, True
     return full, False
 
@@ -211,7 +217,7 @@ def estimate_condition(case, condition) -> WorkEstimate:
     n_lead = round(run.lead_in / (speed * dt))
     n_eval = round(run.distance / (speed * dt))
     length, window = _track(case, _train_length(case.vehicle) + run.lead_in + run.distance)
-    rail, slab = _nodes_per_cell(case)
+    rail, slab = nodes_per_cell(case)
     cells = length / _cell(case)
     bed = _bed(case)
     nodes = cells * (rail + slab * (2 if bed == "viaduct" else 1)) + 1
@@ -258,16 +264,17 @@ def estimate_case(case) -> list[WorkEstimate]:
 
 
 def _spatial_estimate(case, condition) -> WorkEstimate:
-    """The vertical estimate's steps and memory with the spatial model's track and cost; the
-    vertical estimate where the case lacks what the spatial track needs (the run then stops
-    with that key's message)."""
-    from fstcheck.solve.spatial.work import spatial_work  # track assembly: only when needed
-
+    """The vertical estimate's steps and memory with the spatial model's track, DOFs and cost
+    (:func:`fstcheck.solve.spatial.work.spatial_work`); the vertical estimate on a viaduct,
+    which the spatial track does not model (the run then stops with that key's message)."""
     est = estimate_condition(case, condition)
-    try:
-        work = spatial_work(case, est.steps)
-    except CaseError:
+    if _bed(case) == "viaduct":
         return est
+    cell = _cell(case)
+    car = _train_length(case.vehicle)
+    length, window = spatial_track_extent(_margin(case), car, case.run.lead_in, case.run.distance,
+                                          cell, getattr(case.run, "moving_window", None), False)
+    work = spatial_work(length, window, cell, *nodes_per_cell(case), est.steps)
     return replace(est, track_length_m=work.track_length_m, dofs=work.dofs,
                    moving_window=work.moving_window, wall_time_s=work.wall_time_s)
 

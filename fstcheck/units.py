@@ -18,29 +18,56 @@ from __future__ import annotations
 import json
 import math
 import re
+import sys
 from dataclasses import dataclass
 from functools import lru_cache
-
-import pint
+from pathlib import Path
+from types import ModuleType
 
 from fstcheck.errors import CaseError
 from fstcheck.vocab import G
 
 
-def _registry() -> pint.UnitRegistry:
-    """pint's registry, with its parsed definitions cached in the user's cache directory (0.15-0.2 s
-    less start-up for every command that reads a case); without the cache where that directory
-    cannot be written."""
+def _import_pint() -> ModuleType:
+    """pint without its optional dask support. pint probes for dask at import and, when it is
+    installed, imports ``dask.base`` (with toolz, jinja2, yaml: 0.07-0.1 s of CPU on the team's
+    Xeon, a fifth of pint's import) only to let Quantities wrap dask arrays, which fstcheck never
+    builds (it converts case values to floats). ``sys.modules["dask"] = None`` while pint is
+    imported makes the probe find nothing; the entry is removed afterwards, so that the Dask
+    executor (``--scheduler``) still imports dask normally."""
+    if "pint" in sys.modules or "dask" in sys.modules:
+        import pint
+        return pint
+    sys.modules["dask"] = None  # type: ignore[assignment]  # the import system's "not found"
     try:
-        return pint.UnitRegistry(cache_folder=":auto:")
-    except OSError:
-        return pint.UnitRegistry()
+        import pint
+    finally:
+        if sys.modules.get("dask", False) is None:
+            del sys.modules["dask"]
+    return pint
+
+
+pint = _import_pint()
+
+
+def _registry(cache_folder: str | Path | None = ":auto:") -> pint.UnitRegistry:
+    """pint's registry, with its parsed definitions cached in ``cache_folder`` (":auto:": the
+    user's cache directory; 0.04 s instead of 0.3 s of CPU to build it, every command that reads
+    a case). pint keys the cache by its version, the Python version and the definition files'
+    content. Where the cache cannot be used (a directory that cannot be created or written, a
+    file left truncated by a concurrent first run, which pint does not check) the registry is
+    built from the definitions without it: slower, never different."""
+    if cache_folder is not None:
+        try:
+            return pint.UnitRegistry(cache_folder=cache_folder)
+        except Exception:  # noqa: BLE001 - OSError, EOFError, UnpicklingError, ... of the cache
+            pass
+    return pint.UnitRegistry()
 
 
 #: The one unit registry of fstcheck. Immutable configuration, safe as a module-level constant.
 ureg: pint.UnitRegistry = _registry()
 Q_ = ureg.Quantity
-
 
 
 @dataclass(frozen=True)

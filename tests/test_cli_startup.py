@@ -64,7 +64,8 @@ def test_cache_hit_imports_no_solver(tmp_path):
     """A run served from the result cache checks the keys before anything imports numba, the
     time solver, the track assembly or the model builders (first run computes, second is all
     hits). ``fstcheck.model`` itself is light (its builders import the solver when they run):
-    the work estimate uses its moving-window rule."""
+    the work estimate uses its moving-window rule; so is ``fstcheck.solve.spatial.work``, the
+    estimate's count of the spatial model (two empty package modules above it)."""
     ref = ROOT / "cases" / "seed004-line3-monolithic.toml"
     case = tmp_path / "short.toml"
     case.write_text(f'extends = "{ref.as_posix()}"\nschema = 1\nname = "short"\n'
@@ -75,6 +76,27 @@ def test_cache_hit_imports_no_solver(tmp_path):
     first = _modules_after(code, env)
     assert "numba" in first  # the first run computed
     second = _modules_after(code, env)
+    light = {"fstcheck.solve", "fstcheck.solve.spatial", "fstcheck.solve.spatial.work"}  # counting
     assert not [m for m in second if m.split(".")[0] == "numba"
                 or m.startswith(("fstcheck.solve", "fstcheck.track", "fstcheck.vehicle",
-                                 "fstcheck.contact"))]
+                                 "fstcheck.contact")) and m not in light]
+
+
+def test_refusal_imports_no_solver(tmp_path):
+    """``run.distance = "4000 km"`` on the seed 002 4.8 m case (its conditions resolve to the
+    spatial model) is refused from the case values alone: no numba, no scipy beyond the bare
+    package pint probes, no track assembly, vehicle or contact model, no solver, no dask."""
+    ref = ROOT / "cases" / "seed002-crh6-fst-4.8m.toml"
+    case = tmp_path / "huge.toml"
+    case.write_text(f'extends = "{ref.as_posix()}"\nschema = 1\nname = "huge"\n'
+                    '[run]\ndistance = "4000 km"\n')
+    code = ("from fstcheck.cli import main\n"
+            f"rc = main(['run', {str(case)!r}, '--quiet'])\nassert rc == 2, rc")
+    mods = _modules_after(code)
+    assert "fstcheck.estimate" in mods and "fstcheck.solve.spatial.work" in mods
+    heavy = [m for m in mods if m.split(".")[0] in ("numba", "llvmlite", "dask", "matplotlib")
+             or m.startswith(("scipy.sparse", "scipy.linalg", "scipy.interpolate", "scipy.fft",
+                              "fstcheck.solve.spatial.coupled", "fstcheck.solve.spatial.from_case",
+                              "fstcheck.solve.time", "fstcheck.track", "fstcheck.vehicle",
+                              "fstcheck.contact"))]
+    assert not heavy, heavy

@@ -1,11 +1,23 @@
 """Size of a spatial model run before computing it: track length, DOFs, moving window, wall time.
 
-The spatial counterpart of :mod:`fstcheck.estimate` (which calls :func:`spatial_work` for the
-conditions :func:`fstcheck.pipeline.resolve_model` gives to the spatial model). The track is the
-one :func:`fstcheck.solve.spatial.from_case.build_spatial_model` builds
-(:func:`~fstcheck.solve.spatial.from_case.track_extent`: full track or moving window); its DOFs
-are counted exactly on a three-cell track of the same spec and cross-section (the numbering
-repeats every cell). No model is built, no solver imported.
+The spatial counterpart of :mod:`fstcheck.estimate`, which calls :func:`spatial_work` for the
+conditions :func:`fstcheck.pipeline.resolve_model` gives to the spatial model. Everything is
+counted from the case values, without building the track or importing the assembler, numba or
+scipy (a refused run must be refused in well under a second):
+
+* track: the rule of :func:`fstcheck.solve.spatial.from_case.track_extent`: the moving window of
+  :func:`~fstcheck.solve.spatial.from_case.spatial_window_length` (rear margin of
+  :data:`WINDOW_REAR_MARGINS` margins rounded up to whole cells, the car, the front margin
+  max(:data:`WINDOW_FRONT_MARGIN`, :data:`WINDOW_FRONT_MARGINS` margins), one cell) where
+  :func:`fstcheck.model.use_moving_window` takes it, else the full track
+  (:func:`fstcheck.solve.time.required_length`); whole cells either way;
+* DOFs: :func:`spatial_track_dofs`, the numbering of
+  :func:`fstcheck.track.spatial_assemble.build_spatial_track` (:data:`DOFS_PER_NODE` per node of
+  each rail and slab; the shear hinges at the joints and the side isolators add no node), plus
+  the 35-DOF car (:data:`VEHICLE_DOFS`).
+
+The constants copied from the model builders are checked against them, and the track length and
+DOFs against the built track, in tests/test_estimate_spatial.py (exact equality).
 
 Wall time: steps x :data:`SECONDS_PER_DOF_STEP` x DOFs plus :data:`SET_UP_SECONDS`, calibrated
 on the seed 002 4.8 m case (16 Dec 2026, the team's 2-core Xeon shared with other work, load
@@ -13,16 +25,14 @@ about 4-5; ``solver.wall_time_s`` of the runs in docs/spatial-coupled.md, "Speed
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
-from fstcheck.model import default_margin
-from fstcheck.solve.spatial.from_case import track_extent
-from fstcheck.track import cell_length, track_spec_from_case
-from fstcheck.track.spatial_assemble import build_spatial_track
-from fstcheck.track.spatial_case import spatial_track_geometry
-from fstcheck.vehicle import build_vertical_vehicle
+from fstcheck.model import use_moving_window
 
-__all__ = ["SpatialWork", "spatial_work", "SECONDS_PER_DOF_STEP", "SET_UP_SECONDS", "VEHICLE_DOFS"]
+__all__ = ["SpatialWork", "spatial_work", "spatial_track_extent", "spatial_track_dofs",
+           "SECONDS_PER_DOF_STEP", "SET_UP_SECONDS", "VEHICLE_DOFS", "DOFS_PER_NODE",
+           "WINDOW_FRONT_MARGIN", "WINDOW_REAR_MARGINS", "WINDOW_FRONT_MARGINS"]
 
 #: wall time per DOF and time step of the coupled spatial solver (s): banded predictor and
 #: corrector solves, flexibility columns, contact, recording (docs/spatial-coupled.md, "Speed")
@@ -31,6 +41,14 @@ SECONDS_PER_DOF_STEP = 2.0e-7
 SET_UP_SECONDS = 10.0
 #: the 35-DOF car of the spatial model (fstcheck.vehicle.spatial)
 VEHICLE_DOFS = 35
+#: DOFs of a rail or slab node of the spatial track: w, theta, v, psi, phi
+#: (fstcheck.track.spatial_assemble.SPATIAL_DOFS)
+DOFS_PER_NODE = 5
+#: the moving window's front margin (m) at least (fstcheck.solve.spatial.from_case)
+WINDOW_FRONT_MARGIN = 60.0
+#: rear and front margins of a moving window, in end margins (fstcheck.solve.time.timeline)
+WINDOW_REAR_MARGINS = 3.0
+WINDOW_FRONT_MARGINS = 2.0
 
 
 @dataclass(frozen=True)
@@ -44,16 +62,43 @@ class SpatialWork:
     wall_time_s: float
 
 
-def spatial_work(case, steps: int) -> SpatialWork:
-    """The estimated size of one spatial run of ``case`` over ``steps`` time steps (module
-    docstring). Raises CaseError as the model builder does for a track it cannot build."""
-    run = case.run
-    spec = track_spec_from_case(case.track, case.foundation, run)
-    margin = run.track_margin or default_margin(spec)
-    length, window = track_extent(spec, run, build_vertical_vehicle(case.vehicle), margin)
-    period = cell_length(spec)
-    cells = build_spatial_track(spec, 3 * period, spatial_track_geometry(case, None))
-    n_cells = round(length / period)
-    dofs = cells.n_dofs + (n_cells - cells.n_cells) * cells.cell_dofs + VEHICLE_DOFS
+def _whole_cells(length: float, cell: float) -> float:
+    """``length`` (m) rounded up to whole cells of ``cell`` m (fstcheck.track.model_length)."""
+    return int(math.ceil(length / cell)) * cell
+
+
+def spatial_track_extent(margin: float, car_length: float, lead_in: float, distance: float,
+                         cell: float, requested: bool | None, viaduct: bool) -> tuple[float, bool]:
+    """(length in m of the spatial track as built, moving window used): end ``margin``,
+    ``car_length`` (leading to trailing wheel), ``lead_in``, ``distance`` (m), ``cell`` (m, slab +
+    gap or fastener spacing), ``requested`` = ``run.moving_window``; the rule of
+    fstcheck.solve.spatial.from_case.track_extent (module docstring), in the same floating-point
+    operations. The builder rounds the length it is given up to whole cells once more (the window
+    already is), which adds a cell where the division lands just above a whole number."""
+    full = margin + margin + car_length + lead_in + distance
+    rear = margin + math.ceil((WINDOW_REAR_MARGINS - 1.0) * margin / cell - 1e-9) * cell
+    front = max(WINDOW_FRONT_MARGIN, WINDOW_FRONT_MARGINS * margin)
+    window = _whole_cells(rear + car_length + front + cell, cell)
+    if use_moving_window(requested, viaduct, cell, window, _whole_cells(full, cell)):
+        return _whole_cells(window, cell), True
+    return _whole_cells(full, cell), False
+
+
+def spatial_track_dofs(cells: int, rail_nodes_per_cell: int, slab_nodes_per_cell: int) -> int:
+    """DOFs of the spatial track of ``cells`` cells: each of the two rails has
+    cells x ``rail_nodes_per_cell`` + 1 nodes (the cell boundaries shared), the slabs
+    cells x ``slab_nodes_per_cell`` (each slab its own nodes, none on a monolithic bed), every
+    node :data:`DOFS_PER_NODE` DOFs (fstcheck.track.spatial_assemble.build_spatial_track)."""
+    rail = 2 * (cells * rail_nodes_per_cell + 1)
+    return DOFS_PER_NODE * (rail + cells * slab_nodes_per_cell)
+
+
+def spatial_work(length_m: float, window: bool, cell: float, rail_nodes_per_cell: int,
+                 slab_nodes_per_cell: int, steps: int) -> SpatialWork:
+    """The estimated size of one spatial run over ``steps`` time steps on a track of
+    ``length_m`` m (:func:`spatial_track_extent`) of cells of ``cell`` m with the given nodes
+    per cell (module docstring)."""
+    cells = int(round(length_m / cell))
+    dofs = spatial_track_dofs(cells, rail_nodes_per_cell, slab_nodes_per_cell) + VEHICLE_DOFS
     wall = SET_UP_SECONDS + steps * SECONDS_PER_DOF_STEP * dofs
-    return SpatialWork(track_length_m=length, dofs=int(dofs), moving_window=window, wall_time_s=wall)
+    return SpatialWork(track_length_m=length_m, dofs=dofs, moving_window=window, wall_time_s=wall)
