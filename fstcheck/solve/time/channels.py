@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from fstcheck.results import Channel, ChannelKey
-from fstcheck.solve.time.sensors import _Sensors
+from fstcheck.solve.time.sensors import KeptSensor
 from fstcheck.solve.time.record_sink import RecordArrays
 from fstcheck.vehicle.vertical import VerticalVehicle
 
@@ -32,24 +32,24 @@ def vehicle_channels(vehicle: VerticalVehicle, P: np.ndarray, qdd: np.ndarray, w
     return ch
 
 
-def track_channels(S: _Sensors, keep: list[int], gkeys: list[str], groups: dict[str, list[int]],
-                   s_hist: np.ndarray, g_hist: np.ndarray, gd_hist: np.ndarray,
-                   slab_under_wheel: np.ndarray | None, reach: float) -> dict[str, Channel]:
-    """Track sensor channels, the moving slab point and the element-group maxima (total and
-    dynamic)."""
+def track_channels(kept: list[KeptSensor], group_sizes: dict[str, int], s_hist: np.ndarray,
+                   g_hist: np.ndarray, gd_hist: np.ndarray, slab_under_wheel: np.ndarray | None,
+                   reach: float) -> dict[str, Channel]:
+    """Track sensor channels (``kept``: the rows of ``s_hist``), the moving slab point and the
+    element-group maxima (total and dynamic; ``group_sizes``: elements per group, in the order
+    of the rows of ``g_hist``)."""
     ch: dict[str, Channel] = {}
-    for row, i in enumerate(keep):
-        name = S.names[i]
-        ch[name] = Channel(name, S.units[i], s_hist[row], position_m=S.pos[i], key=S.keys[i])
+    for row, k in enumerate(kept):
+        ch[k.name] = Channel(k.name, k.unit, s_hist[row], position_m=k.position, key=k.key)
     if slab_under_wheel is not None:
         ch["slab_acc_under_wheel_1"] = Channel(
             "slab_acc_under_wheel_1", "m/s^2", slab_under_wheel,
             description="slab acceleration in the cross-section of the leading wheel (moving point)",
             key=ChannelKey("slab_acc", point="under_wheel_1"))
-    for g, key in enumerate(gkeys):
+    for g, (key, size) in enumerate(group_sizes.items()):
         ch[f"{key}_force_max"] = Channel(f"{key}_force_max", "N", g_hist[g],
                                          description=f"largest {key} force in the evaluation zone "
-                                                     f"({len(groups[key])} elements; at each step those "
+                                                     f"({size} elements; at each step those "
                                                      f"within {reach:g} m of the train)",
                                          key=ChannelKey(f"{key}_force", point="max"))
         ch[f"{key}_dynamic_force_max"] = Channel(
@@ -61,12 +61,12 @@ def track_channels(S: _Sensors, keep: list[int], gkeys: list[str], groups: dict[
     return ch
 
 
-def histories_channels(vehicle: VerticalVehicle, A: RecordArrays, wheel_x: np.ndarray, S: _Sensors,
-                       keep: list[int], gkeys: list[str], groups: dict[str, list[int]],
-                       has_slabs: bool, reach: float) -> dict[str, Channel]:
+def histories_channels(vehicle: VerticalVehicle, A: RecordArrays, wheel_x: np.ndarray,
+                       kept: list[KeptSensor], group_sizes: dict[str, int], has_slabs: bool,
+                       reach: float) -> dict[str, Channel]:
     """Every channel of a run from its records (see :class:`fstcheck.results.Histories`); the
     channels are the record arrays' rows, not copies."""
     ch = vehicle_channels(vehicle, A.wheel_force, A.vehicle_acc, wheel_x)
-    ch.update(track_channels(S, keep, gkeys, groups, A.sensors, A.group_max, A.group_dynamic_max,
+    ch.update(track_channels(kept, group_sizes, A.sensors, A.group_max, A.group_dynamic_max,
                              A.slab_under_wheel if has_slabs else None, reach))
     return ch

@@ -122,14 +122,17 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     Vh = vehicle_arrays(vehicle, dt, wx0, speed)
     S, groups = define_sensors(track, tl.zone)
     reach = float(margin if group_reach is None else group_reach)
-    sens, keep, gkeys = pack_sensors(S, groups, tl.zone, reach, track)
-    st = initial_state(StaticSolver(vehicle, track, contact, irr, bw), T, Vh, len(gkeys), sens.g_ptr[:-1], dt)
+    sens, kept = pack_sensors(S, groups, tl.zone, reach, track)
+    group_sizes = {kind: len(g) for kind, g in groups.items()}
+    del S, groups  # the kernel's arrays hold them now
+    st = initial_state(StaticSolver(vehicle, track, contact, irr, bw), T, Vh, len(group_sizes),
+                       sens.g_ptr[:-1], dt)
     n_lead = int(round(lead_in / (speed * dt)))
     n_eval = int(round(distance / (speed * dt)))
     n_steps = n_lead + n_eval
     chunk = max(1, int(round(CHUNK_S / dt)))
-    buffer = _chunk_buffer(max(1, min(chunk, n_eval)), len(wx0), vehicle.n_dofs, len(keep), len(gkeys))
-    k = reduction_factor(n_eval, 2 * len(wx0) + vehicle.n_dofs + len(keep) + 2 * len(gkeys) + 2, dt)
+    buffer = _chunk_buffer(max(1, min(chunk, n_eval)), len(wx0), vehicle.n_dofs, len(kept), len(group_sizes))
+    k = reduction_factor(n_eval, 2 * len(wx0) + vehicle.n_dofs + len(kept) + 2 * len(group_sizes) + 2, dt)
     sink = RecordSink(buffer, n_eval, dt, k)
     w = new_work(track.n_dofs, len(wx0), vehicle.n_dofs, T.split[4].shape[0])
     run_steps = stepper(INTEGRATORS[integrator] == NEWMARK, T.cell_dofs > 0, T.split[0].shape[1])
@@ -149,7 +152,7 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     rec = sink.finish()
     t = rec.time
     wheel_x = np.array([wx0[j] + speed * (t + n_lead * dt) for j in range(len(wx0))])
-    ch = histories_channels(vehicle, rec, wheel_x, S, keep, gkeys, groups, bool(track.slab_nodes), reach)
+    ch = histories_channels(vehicle, rec, wheel_x, kept, group_sizes, bool(track.slab_nodes), reach)
     meta = {
         "integrator": integrator, "time_step_s": dt, "dofs": track.n_dofs + vehicle.n_dofs,
         "track_dofs": track.n_dofs, "vehicle_dofs": vehicle.n_dofs, "bandwidth": bw,
@@ -162,7 +165,7 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     if k > 1:
         meta["record_reduction"] = {
             "steps_per_sample": k, "sample_rate_hz": 1.0 / (k * dt), "full_rate_hz": 1.0 / dt,
-            "full_rate_channels": [S.names[i] for i in keep],
+            "full_rate_channels": [k.name for k in kept],
             "rule": "moving channels: block mean (block maximum for the element-group maxima) of "
                     f"{k} steps; fixed-point channels at the full rate"}
     return Histories(time=t, channels=ch, speed_m_s=speed, static_wheel_loads_n=vehicle.static_wheel_loads.copy(),

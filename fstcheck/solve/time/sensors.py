@@ -3,6 +3,9 @@ recorded (rail, slab, deck-relative and viaduct points, element forces), at abso
 that a moving window maps to its own DOFs, and their packing for the kernel (SensorArrays)."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import NamedTuple
+
 import numpy as np
 
 from fstcheck.results import ChannelKey
@@ -32,13 +35,6 @@ class _Sensors:
         self.rows.append((idx, z + (0 if cu is None else np.asarray(cu, float)),
                           z + (0 if cv is None else np.asarray(cv, float)),
                           z + (0 if ca is None else np.asarray(ca, float))))
-
-    def spring(self, name, pos, top, bottom, k, c, key: ChannelKey | None = None):
-        """Force (N) of a spring-damper k (N/m), c (N s/m) between DOFs top and bottom (-1: ground)."""
-        if bottom >= 0:
-            self.add(name, "N", pos, [top, bottom], cu=[k, -k], cv=[c, -c], key=key)
-        else:
-            self.add(name, "N", pos, [top], cu=[k], cv=[c], key=key)
 
     def arrays(self):
         """(ptr, idx, cu, cv, ca) CSR-like arrays of all sensors."""
@@ -84,34 +80,92 @@ class _VirtualTrack:
         centres = self.t.slabs.mean(axis=1)
         return int(np.argmin(np.abs(centres - xr))), dk
 
-    def elements(self, es, zone: tuple[float, float], xc: float):
-        """Yield (x, top, bottom, k, c) of every element of set ``es`` in ``zone`` (virtual)."""
+    def elements(self, es, zone: tuple[float, float], xc: float) -> "_Springs":
+        """The elements of set ``es`` in ``zone`` (virtual DOFs), in the order: cell shift, then
+        element of the reference cell; a zone shorter than an element pitch gives the element
+        nearest the centre xc."""
         if not len(es.x):
-            return []
-        out = []
+            return _Springs.empty()
+        ex = np.asarray(es.x, float)
+        top, bottom = np.asarray(es.top, np.int64), np.asarray(es.bottom, np.int64)
+        k, c = np.asarray(es.k, float), np.asarray(es.c, float)
         if self.periodic:
             P = self.t.period
-            in_ref = [i for i in range(len(es.x)) if self.c * P - 1e-9 <= es.x[i] < (self.c + 1) * P - 1e-9]
+            ref = np.flatnonzero((self.c * P - 1e-9 <= ex) & (ex < (self.c + 1) * P - 1e-9))
             k0 = int(np.floor(zone[0] / P)) - self.c
             k1 = int(np.floor(zone[1] / P)) - self.c
-            for dk in range(k0, k1 + 1):
-                for i in in_ref:
-                    x = es.x[i] + dk * P
-                    if zone[0] - 1e-9 <= x <= zone[1] + 1e-9 or zone[0] == zone[1]:
-                        b = int(es.bottom[i])
-                        out.append((x, int(es.top[i]) + dk * self.nP, b + dk * self.nP if b >= 0 else -1,
-                                    float(es.k[i]), float(es.c[i])))
+            dk = np.repeat(np.arange(k0, k1 + 1, dtype=np.int64), len(ref))
+            i = np.tile(ref, max(k1 - k0 + 1, 0))
+            x = ex[i] + dk * P
+            if zone[0] != zone[1]:
+                inside = (zone[0] - 1e-9 <= x) & (x <= zone[1] + 1e-9)
+                dk, i, x = dk[inside], i[inside], x[inside]
         else:
-            for i in range(len(es.x)):
-                if zone[0] - 1e-9 <= es.x[i] <= zone[1] + 1e-9:
-                    out.append((float(es.x[i]), int(es.top[i]), int(es.bottom[i]), float(es.k[i]), float(es.c[i])))
-        if not out:  # zone shorter than an element pitch: take the one nearest the centre
-            dk, xr = self.split(xc)
-            i = int(np.argmin(np.abs(es.x - xr)))
-            b = int(es.bottom[i])
-            out.append((float(es.x[i]) + dk * self.t.period * self.periodic, int(es.top[i]) + dk * self.nP,
-                        b + dk * self.nP if b >= 0 else -1, float(es.k[i]), float(es.c[i])))
-        return out
+            i = np.flatnonzero((zone[0] - 1e-9 <= ex) & (ex <= zone[1] + 1e-9))
+            dk = np.zeros(len(i), np.int64)
+            x = ex[i]
+        if not len(i):  # zone shorter than an element pitch: take the one nearest the centre
+            d0, xr = self.split(xc)
+            i = np.array([int(np.argmin(np.abs(ex - xr)))])
+            dk = np.array([d0], np.int64)
+            x = ex[i] + d0 * self.t.period * self.periodic
+        b = bottom[i]
+        return _Springs(x, top[i] + dk * self.nP, np.where(b >= 0, b + dk * self.nP, -1), k[i], c[i])
+
+
+@dataclass(frozen=True)
+class _Springs:
+    """Spring-dampers between DOFs ``top`` and ``bottom`` (-1: ground), flat arrays: positions
+    x (m), stiffness k (N/m), damping c (N s/m)."""
+
+    x: np.ndarray
+    top: np.ndarray
+    bottom: np.ndarray
+    k: np.ndarray
+    c: np.ndarray
+
+    @staticmethod
+    def empty() -> "_Springs":
+        z = np.zeros(0)
+        return _Springs(z, z.astype(np.int64), z.astype(np.int64), z, z)
+
+    def group(self, kind: str) -> "ElementGroup":
+        """Their forces (N) k (u_top - u_bottom) + c (v_top - v_bottom) as an element group."""
+        grounded = self.bottom < 0
+        n = np.where(grounded, 1, 2)
+        ptr = np.r_[0, np.cumsum(n)].astype(np.int64)
+        second = ptr[:-1][~grounded] + 1
+        idx = np.empty(ptr[-1], np.int64)
+        cu = np.empty(ptr[-1])
+        cv = np.empty(ptr[-1])
+        idx[ptr[:-1]], cu[ptr[:-1]], cv[ptr[:-1]] = self.top, self.k, self.c
+        idx[second] = self.bottom[~grounded]
+        cu[second] = -self.k[~grounded]
+        cv[second] = -self.c[~grounded]
+        return ElementGroup(kind, self.x, ptr, idx, cu, cv)
+
+
+@dataclass(frozen=True)
+class ElementGroup:
+    """The elements of one group (fastener, isolator, bearing, foundation) in the evaluation
+    zone as flat arrays, one entry per element (no object per element: a 40 km zone holds
+    over 100 000 of them). Element e's force (N) is the sum of cu u + cv v over the virtual
+    DOFs idx[ptr[e]:ptr[e + 1]] (see :class:`_VirtualTrack`); x[e] its absolute position (m).
+    Its channel name is ``<kind>_force_<e + name_base>``."""
+
+    kind: str
+    x: np.ndarray
+    ptr: np.ndarray
+    idx: np.ndarray
+    cu: np.ndarray
+    cv: np.ndarray
+    name_base: int = 0
+
+    def __len__(self) -> int:
+        return len(self.x)
+
+    def name(self, e: int) -> str:
+        return f"{self.kind}_force_{e + self.name_base}"
 
 
 def _deck_below(track: TrackSystem, x: float) -> tuple[list[int], list[float]]:
@@ -191,37 +245,47 @@ def _viaduct_sensors(S: "_Sensors", track: TrackSystem, rel_points: dict, xc: fl
           key=ChannelKey("bridge_acc", point="mid_span"))
 
 
-def _foundation_group(S: "_Sensors", V: "_VirtualTrack", track: TrackSystem, zone: tuple[float, float],
-                      slab, ids: list[int]) -> None:
-    """Total support force (N) of each slab in the zone (its support rows: K-row, C-row)."""
+def _support_row(track: TrackSystem, k_s: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(DOFs, cu, cv) of the total support force (N) of model slab k_s (its K-row and C-row)."""
+    row = track.support_rows[k_s]
+    rk = row.getrow(0).tocoo()
+    rc = row.getrow(1).tocoo()
+    idx = np.union1d(rk.col, rc.col)
+    cu = np.zeros(len(idx))
+    cv = np.zeros(len(idx))
+    cu[np.searchsorted(idx, rk.col)] = rk.data
+    cv[np.searchsorted(idx, rc.col)] = rc.data
+    return idx.astype(np.int64), cu, cv
+
+
+def _foundation_group(V: "_VirtualTrack", track: TrackSystem, zone: tuple[float, float],
+                      slab: tuple[int, int]) -> ElementGroup:
+    """Total support force (N) of each slab in the zone (``slab``: the slab at the zone centre,
+    (model index, cell shift), taken when none lies in the zone)."""
     P = track.period
     k_s0, dks = slab
     if V.periodic:
-        ref = V.c
-        k0 = int(np.floor(zone[0] / P)) - ref
-        k1 = int(np.floor(zone[1] / P)) - ref
-        cand = [(ref, d) for d in range(k0, k1 + 1)] or [(k_s0, dks)]
+        k0 = int(np.floor(zone[0] / P)) - V.c
+        k1 = int(np.floor(zone[1] / P)) - V.c
+        cand = [(V.c, d) for d in range(k0, k1 + 1)] or [(k_s0, dks)]
     else:
         cand = [(k, 0) for k in range(len(track.slabs))
                 if zone[0] <= track.slabs[k].mean() <= zone[1]] or [(k_s0, 0)]
-    for (k_s, d) in cand:
-        row = track.support_rows[k_s]
-        x = float(track.slabs[k_s].mean()) + (d * P if V.periodic else 0.0)
-        rk = row.getrow(0).tocoo()
-        rc = row.getrow(1).tocoo()
-        idx = np.union1d(rk.col, rc.col)
-        cu = np.zeros(len(idx))
-        cv = np.zeros(len(idx))
-        cu[np.searchsorted(idx, rk.col)] = rk.data
-        cv[np.searchsorted(idx, rc.col)] = rc.data
-        ids.append(len(S.names))
-        S.add(f"foundation_force_{len(ids)}", "N", x, idx + d * V.nP, cu=cu, cv=cv,
-              key=ChannelKey("foundation_force", point=ELEMENT_NEAR_CENTRE))
+    rows = {k_s: _support_row(track, k_s) for k_s in {k for k, _ in cand}}
+    centre = {k_s: float(track.slabs[k_s].mean()) for k_s in rows}
+    x = np.array([centre[k_s] + (d * P if V.periodic else 0.0) for k_s, d in cand])
+    ptr = np.r_[0, np.cumsum([len(rows[k_s][0]) for k_s, _ in cand])].astype(np.int64)
+    idx = np.concatenate([rows[k_s][0] + d * V.nP for k_s, d in cand])
+    cu = np.concatenate([rows[k_s][1] for k_s, _ in cand])
+    cv = np.concatenate([rows[k_s][2] for k_s, _ in cand])
+    return ElementGroup("foundation", x, ptr, idx, cu, cv, name_base=1)
 
 
-def define_sensors(track: TrackSystem, zone: tuple[float, float]) -> tuple["_Sensors", dict[str, list[int]]]:
-    """Evaluation points and element groups (fastener, isolator, foundation, bearing: sensor
-    indices) at absolute positions (see :class:`_VirtualTrack`); zone = evaluation zone (m)."""
+def define_sensors(track: TrackSystem, zone: tuple[float, float]
+                   ) -> tuple["_Sensors", dict[str, ElementGroup]]:
+    """Evaluation points (:class:`_Sensors`) and the non-empty element groups (fastener,
+    isolator, foundation, bearing) at absolute positions (see :class:`_VirtualTrack`); zone =
+    evaluation zone (m)."""
     S = _Sensors(track.n_dofs)
     V = _VirtualTrack(track)
     xc = 0.5 * (zone[0] + zone[1])
@@ -229,46 +293,62 @@ def define_sensors(track: TrackSystem, zone: tuple[float, float]) -> tuple["_Sen
     rel_points = _displacement_sensors(S, V, track, points, slab)
     if track.bridge_nodes:
         _viaduct_sensors(S, track, rel_points, xc)
-    groups: dict[str, list[int]] = {"fastener": [], "isolator": [], "foundation": [], "bearing": []}
-    for key, es in (("fastener", track.fasteners), ("isolator", track.isolators),
-                    ("bearing", track.bearings)):
-        for i, (x, top, bot, k, c) in enumerate(V.elements(es, zone, xc)):
-            groups[key].append(len(S.names))
-            S.spring(f"{key}_force_{i}", float(x), top, bot, k, c,
-                     key=ChannelKey(f"{key}_force", point=ELEMENT_NEAR_CENTRE))
+    groups = {kind: V.elements(es, zone, xc).group(kind)
+              for kind, es in (("fastener", track.fasteners), ("isolator", track.isolators))}
     if slab is not None:
-        _foundation_group(S, V, track, zone, slab, groups["foundation"])
-    return S, groups
+        groups["foundation"] = _foundation_group(V, track, zone, slab)
+    groups["bearing"] = V.elements(track.bearings, zone, xc).group("bearing")
+    return S, {kind: g for kind, g in groups.items() if len(g)}
 
 
 _define_sensors = define_sensors
 
 
-def pack_sensors(S: "_Sensors", groups: dict[str, list[int]], zone: tuple[float, float], reach: float,
-                 track: TrackSystem) -> tuple[SensorArrays, list[int], list[str]]:
-    """Kernel arrays of the sensors: element groups record only their largest force per step
-    (plus one full history each, the element nearest the zone centre); the other sensors record
-    full histories. Returns (arrays, kept sensor indices in record order, group names)."""
-    ptr, idx, cu, cv, ca = S.arrays()
-    gkeys = [k for k, ids in groups.items() if ids]
+class KeptSensor(NamedTuple):
+    """A sensor recorded in full: channel name, unit, position (m or None), key."""
+
+    name: str
+    unit: str
+    position: float | None
+    key: ChannelKey | None
+
+
+def pack_sensors(S: "_Sensors", groups: dict[str, ElementGroup], zone: tuple[float, float],
+                 reach: float, track: TrackSystem) -> tuple[SensorArrays, list[KeptSensor]]:
+    """Kernel arrays of the sensors: the points of ``S`` (numbered first) and the element groups
+    (numbered after them, in the order of ``groups``). Element groups record only their largest
+    force per step (plus one full history each, the element nearest the zone centre); the points
+    record full histories. Returns (arrays, the fully recorded sensors in record order)."""
     xc = 0.5 * (zone[0] + zone[1])
-    members = {i for ids in groups.values() for i in ids}
-    keep = [i for i in range(len(S.names)) if i not in members]
-    g_sens: list[int] = []  # the elements of each group, sorted by position (the kernel scans a window)
-    for key in gkeys:
-        ids = groups[key]
-        keep.append(ids[int(np.argmin([abs(S.pos[i] - xc) for i in ids]))])
-        g_sens.extend(sorted(ids, key=lambda i: S.pos[i]))
-    row = -np.ones(len(S.names), np.int64)
-    row[keep] = np.arange(len(keep))
-    g_ptr = np.cumsum([0] + [len(groups[k]) for k in gkeys]).astype(np.int64)
+    ptr, idx, cu, cv, ca = S.arrays()
+    parts = [(ptr[1:], idx, cu, cv, ca)]
+    kept = [KeptSensor(*item) for item in zip(S.names, S.units, S.pos, S.keys)]
+    kept_ids = list(range(len(kept)))
+    g_sens, g_pos = [], []  # the elements of each group, sorted by position (the kernel scans a window)
+    first, n_entries = len(kept), int(ptr[-1])
+    for kind, g in groups.items():
+        e = int(np.argmin(np.abs(g.x - xc)))
+        kept.append(KeptSensor(g.name(e), "N", float(g.x[e]),
+                               ChannelKey(f"{kind}_force", point=ELEMENT_NEAR_CENTRE)))
+        kept_ids.append(first + e)
+        order = np.argsort(g.x, kind="stable")
+        g_sens.append(first + order)
+        g_pos.append(g.x[order])
+        parts.append((g.ptr[1:] + n_entries, g.idx, g.cu, g.cv, np.zeros(len(g.idx))))
+        first += len(g)
+        n_entries += int(g.ptr[-1])
+    row = -np.ones(first, np.int64)
+    row[kept_ids] = np.arange(len(kept_ids))
+    cat = [np.concatenate([p[j] for p in parts]) for j in range(5)]
+    g_ptr = np.cumsum([0] + [len(g) for g in groups.values()]).astype(np.int64)
     if track.slab_nodes:
         sn_x = np.concatenate([x for x, _ in track.slab_nodes]).astype(float)
         sn_w = np.concatenate([d for _, d in track.slab_nodes]).astype(np.int64)
         sn_same = np.concatenate([np.r_[np.ones(len(x) - 1, np.int64), 0] for x, _ in track.slab_nodes])
     else:
         sn_x, sn_w, sn_same = np.zeros(0), np.zeros(0, np.int64), np.zeros(0, np.int64)
-    arrays = SensorArrays(ptr, idx, cu, cv, ca, row, g_ptr, np.array(g_sens, np.int64),
-                          np.array([S.pos[i] for i in g_sens], float), float(reach),
+    arrays = SensorArrays(np.r_[0, cat[0]].astype(np.int64), cat[1].astype(np.int64), cat[2], cat[3],
+                          cat[4], row, g_ptr, np.concatenate([np.zeros(0, np.int64)] + g_sens),
+                          np.concatenate([np.zeros(0)] + g_pos), float(reach),
                           sn_x, sn_w, sn_same.astype(np.int64))
-    return arrays, keep, gkeys
+    return arrays, kept
