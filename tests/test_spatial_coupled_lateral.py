@@ -198,11 +198,11 @@ def test_moving_window_matches_the_full_track():
     """CRH6 at 50 m/s over vertical (0.5 mm / 5 m + 0.1 mm / 1 m, 80 % on the right rail) and
     lateral (0.3 mm / 8 m) harmonics, 1.2 s, on the seed 002 track: a 95 m moving window (30 m
     behind the car, 45 m ahead) against the 140 m full track. Wheel loads within 3e-3 of their
-    range (measured 1.4e-3), rail and slab vertical displacement within 1e-4 of the largest
-    (measured 1.7e-5), rail lateral displacement 3e-3 (measured 1.0e-3), dynamic element maxima
-    within 5e-3 of their range (measured 2.3e-3), rail vertical acceleration RMS within 1 %
-    (measured 0.15 %). The rail's lateral acceleration is more sensitive to the window's clamped
-    front: RMS +12 % with 45 m ahead, -2 % with 75 m (not asserted)."""
+    range (measured 1.8e-3), rail and slab vertical displacement within 1e-4 of the largest
+    (measured 2.0e-5), rail lateral displacement 3e-3 (measured 1.05e-3), dynamic element maxima
+    within 5e-3 of their range (measured 2.4e-3), rail vertical acceleration RMS within 1 %
+    (measured 0.35 %). The rail's lateral acceleration RMS: +1.75 % (not asserted; +12.5 % with
+    the window's former free rear end, first read as the clamped front's effect)."""
     vehicle = crh6()
     system = system_from_vehicle(vehicle)
     dx = 0.005

@@ -38,10 +38,11 @@ def window_model():
 
 def test_rear_node_keeps_the_dropped_rail_element_and_loads_the_held_node():
     """The rails' first node of the window with the additions of ``rear_anchor`` has the K, M
-    and C rows of the interior node one cell ahead (exact: the numbering repeats every cell),
-    except the coupling to the held node, which is returned as K_ab; the added stiffness is the
-    Euler-Bernoulli end block of the rail element ahead of the joint, 12 EI/l^3, 4 EI/l and
-    |6 EI/l^2| in w, theta (rel 1e-9; measured ~1e-15)."""
+    and C rows of the interior node one cell ahead (the numbering repeats every cell; 1e-14 of
+    the largest entry, measured 1.9e-15), except the coupling to the held node, which is
+    returned as K_ab; the added stiffness is the Euler-Bernoulli end block of the rail element
+    behind the first node, 12 EI/l^3, 4 EI/l and |6 EI/l^2| in w, theta (rel 1e-14; measured
+    3.8e-15, 8.9e-16, 2.4e-15)."""
     case = load_case(CASE_36)
     spec = track_spec_from_case(case.track, case.foundation, case.run)
     track = build_spatial_track(spec, 4 * cell_length(spec), spatial_track_geometry(case))
@@ -57,7 +58,7 @@ def test_rear_node_keeps_the_dropped_rail_element_and_loads_the_held_node():
         rows = (X + added[name]).tocsr()[first][:, :2 * nP].toarray()
         ahead = X[inner][:, nP:3 * nP].toarray()
         scale = max(np.abs(ahead).max(), 1.0)
-        assert np.abs(rows - ahead[:, :2 * nP]).max() <= 1e-12 * scale, name
+        assert np.abs(rows - ahead[:, :2 * nP]).max() <= 1e-14 * scale, name
         behind = X[inner][:, :nP].toarray()  # the interior node's coupling behind it:
         others = np.setdiff1d(np.arange(nP), held)  # the held node's only
         assert not np.any(behind[:, others]), name
@@ -65,9 +66,9 @@ def test_rear_node_keeps_the_dropped_rail_element_and_loads_the_held_node():
     EI = spec.rail.EI
     length = track.rail_x[per_cell] - track.rail_x[per_cell - 1]
     block = added["K"].tocsr()[first[:2]][:, first[:2]].toarray()  # left rail (w, theta)
-    assert block[0, 0] == pytest.approx(12 * EI / length ** 3, rel=1e-9)
-    assert block[1, 1] == pytest.approx(4 * EI / length, rel=1e-9)
-    assert abs(block[0, 1]) == pytest.approx(6 * EI / length ** 2, rel=1e-9)
+    assert block[0, 0] == pytest.approx(12 * EI / length ** 3, rel=1e-14)
+    assert block[1, 1] == pytest.approx(4 * EI / length, rel=1e-14)
+    assert abs(block[0, 1]) == pytest.approx(6 * EI / length ** 2, rel=1e-14)
 
 
 @pytest.mark.slow
