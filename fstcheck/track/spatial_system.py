@@ -240,6 +240,29 @@ class SpatialTrackSystem:
         t, r = {"vertical": ("w", "theta"), "lateral": ("v", "psi")}[direction]
         return (np.array([d[t][e], d[r][e], d[t][e + 1], d[r][e + 1]]), hermite_shape(xi, h))
 
+    def girder_point_row(self, x: float, direction: str, y: float = 0.0
+                         ) -> tuple[np.ndarray, np.ndarray]:
+        """DOFs and weights of the girder's motion at x (m) of its section point at lateral
+        position y (m, right, at the centroid's height): "vertical" u_z = w + phi y (cubic
+        Hermite on w, theta; linear on phi), "lateral" v (Hermite on v, psi) or "roll" phi
+        (linear; Przemieniecki 1968 §5.6 and ch. 5; :func:`section_point`). At a pier the span
+        ending there. ValueError where no girder lies under x."""
+        for xs, dofs in zip(self.girder_x, self.girder_dofs):
+            if xs[0] - 1e-6 <= x <= xs[-1] + 1e-6:
+                e = int(np.clip(np.searchsorted(xs, x, side="right") - 1, 0, len(xs) - 2))
+                h = float(xs[e + 1] - xs[e])
+                xi = min(max((x - float(xs[e])) / h, 0.0), 1.0)
+                roll = (np.array([dofs["phi"][e], dofs["phi"][e + 1]]), np.array([1.0 - xi, xi]))
+                if direction == "roll":
+                    return roll
+                t, r = ("w", "theta") if direction == "vertical" else ("v", "psi")
+                bend = (np.array([dofs[t][e], dofs[r][e], dofs[t][e + 1], dofs[r][e + 1]]),
+                        hermite_shape(xi, h))
+                if direction != "vertical" or y == 0.0:
+                    return bend
+                return np.concatenate([bend[0], roll[0]]), np.concatenate([bend[1], y * roll[1]])
+        raise ValueError(f"no viaduct girder under x = {x:g} m")
+
     def rail_head_load_vector(self, side: str, xs, vertical, lateral, offset=0.0) -> np.ndarray:
         """Consistent nodal loads of forces on the ``side`` rail's head at ``xs`` (m): vertical
         (N, down), lateral (N, right) at the running surface ``rail_head_height`` above the shear

@@ -2,6 +2,8 @@
 static state, sensor rows and the element-force groups of the evaluation zone (SI units)."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -77,6 +79,14 @@ def _slab_row(track: SpatialTrackSystem, x: float, direction: str, key: str
                     key=key)
 
 
+def _girder_row(track: SpatialTrackSystem, x: float, direction: str, y: float, key: str
+                ) -> tuple[np.ndarray, np.ndarray]:
+    try:
+        return track.girder_point_row(x, direction, y)
+    except ValueError as err:
+        raise CaseError(str(err), key=key) from None
+
+
 def _virtual(track: SpatialTrackSystem, x: float, window: bool) -> tuple[float, int]:
     """(window x, DOF offset) of model x on a moving window: a point beyond the window's second
     cell is represented by its image in the second cell, m cells back, its DOFs m x cell_dofs
@@ -95,7 +105,7 @@ def sensor_rows(track: SpatialTrackSystem, rail_idx: np.ndarray, sensors: tuple[
     ptr, idx, wts = [0], [], []
     for s0 in sensors:
         x, shift = _virtual(track, s0.x, window)
-        s = TrackSensor(s0.layer, s0.direction, x, s0.side, s0.key)
+        s = replace(s0, x=x)
         key = str(s.key)
         if s.direction not in ("vertical", "lateral", "roll"):
             raise CaseError(f"unknown sensor direction {s.direction!r}", key=key)
@@ -113,8 +123,14 @@ def sensor_rows(track: SpatialTrackSystem, rail_idx: np.ndarray, sensors: tuple[
                 w = g[0] if s.direction == "lateral" else g[1]
         elif s.layer == "slab":
             dofs, w = _slab_row(track, s.x, s.direction, key)
+        elif s.layer == "girder":
+            dofs, w = _girder_row(track, s.x, s.direction, 0.0, key)
         else:
             raise CaseError(f"unknown sensor layer {s.layer!r}", key=key)
+        if s.relative_to_girder:
+            y = track.rail_y[s.side] if s.layer == "rail" else 0.0
+            below, g = _girder_row(track, s.x, s.direction, y, key)
+            dofs, w = np.concatenate([dofs, below]), np.concatenate([w, -g])
         idx.extend(np.asarray(dofs) + shift)
         wts.extend(w)
         ptr.append(len(idx))

@@ -51,17 +51,20 @@ class TrackSensor:
     """One recorded track quantity: the displacement, velocity and acceleration of a point.
 
     ``layer`` "rail" (running surface of the ``side`` rail at ``x``: head displacement of
-    :meth:`fstcheck.track.spatial_system.SpatialTrackSystem.rail_head_displacement`) or "slab"
-    (the slab centroid line at ``x``; ``side`` None); ``direction`` one of
-    :data:`SENSOR_DIRECTIONS`; ``x`` model position (m); ``key`` the channel identity of the
-    displacement (its velocity/acceleration channels change only ``quantity``).
+    :meth:`fstcheck.track.spatial_system.SpatialTrackSystem.rail_head_displacement`), "slab"
+    (the slab centroid line at ``x``; ``side`` None) or "girder" (a viaduct girder's centre
+    line); ``direction`` one of :data:`SENSOR_DIRECTIONS`; ``x`` model position (m); ``key`` the
+    channel identity of the displacement (its velocity/acceleration channels change only
+    ``quantity``); ``relative_to_girder``: minus the girder's motion at the point below (the
+    rail's lateral position, or the centre line; vertical only).
     """
 
-    layer: Literal["rail", "slab"]
+    layer: Literal["rail", "slab", "girder"]
     direction: str
     x: float
     side: str | None
     key: ChannelKey
+    relative_to_girder: bool = False
 
 
 @dataclass(frozen=True)

@@ -18,7 +18,7 @@ inputs as :func:`fstcheck.irregularity.rails.rail_inputs` (docs/model.md, "Spati
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -243,7 +243,23 @@ def track_sensors(track: SpatialTrackSystem, zone: tuple[float, float], window: 
             for direction in ("vertical", "lateral"):
                 out.append(TrackSensor("slab", direction, float(x) + shift, None,
                                        ChannelKey("slab_disp", direction, point=point)))
+    if track.girder_x:
+        out.extend(_deck_sensors(track, out, xc))
     return tuple(out)
+
+
+def _deck_sensors(track: SpatialTrackSystem, sensors: list[TrackSensor], xc: float
+                  ) -> list[TrackSensor]:
+    """On a viaduct, as the vertical model: each vertical rail and slab displacement sensor
+    again relative to the girder below (``deck_rel_<quantity>``, the FST's own deformation; the
+    girder's deflection is a bridge check), and the girder's centre line at mid-span of the span
+    nearest ``xc`` (m; ``bridge_disp``)."""
+    out = [replace(s, key=replace(s.key, quantity="deck_rel_" + s.key.quantity),
+                   relative_to_girder=True) for s in sensors if s.direction == "vertical"]
+    mid = min((0.5 * (xs[0] + xs[-1]) for xs in track.girder_x), key=lambda m: abs(m - xc))
+    out.append(TrackSensor("girder", "vertical", float(mid), None,
+                           ChannelKey("bridge_disp", point="mid_span")))
+    return out
 
 
 def spatial_window_length(car_length: float, margin: float, period: float) -> float:
