@@ -22,6 +22,9 @@ import scipy.sparse.linalg as sla
 
 from fstcheck.case import load_case
 from fstcheck.errors import CaseError
+from fstcheck.results import ChannelKey
+from fstcheck.solve.spatial.coupled_setup import rail_dof_table, sensor_rows
+from fstcheck.solve.spatial.coupled_types import TrackSensor
 from fstcheck.track import build_track, one_rail_share, track_spec_from_case
 from fstcheck.track.assemble import _Track
 from fstcheck.track.dofs import MatrixBuilder
@@ -230,3 +233,25 @@ def test_missing_girder_keys_name_the_key(tmp_path):
     one = case.foundation.model_copy(update={"bearing_lateral_positions": [0.0, 0.0]})
     with pytest.raises(CaseError, match="foundation.bearing_lateral_positions"):
         spatial_track_geometry(case.model_copy(update={"foundation": one}))
+
+
+def test_deck_relative_sensor_is_the_rail_minus_the_girder_point_below(tmp_path):
+    """The deck-relative rail sensor row (:func:`fstcheck.solve.spatial.coupled_setup.sensor_rows`)
+    under a load on the left rail only (the girder rolls): the rail head's vertical displacement
+    minus the girder's w + phi y at the rail's y, read at a girder node (exact, 1e-12 relative)."""
+    case, whole = _case_spec(tmp_path)
+    ts = build_spatial_track(whole, 60.0, spatial_track_geometry(case))
+    x0 = float(ts.fastener_x[np.argmin(np.abs(ts.fastener_x - 37.5))])
+    u = _scaled_solve(ts.K, ts.rail_head_load_vector("left", x0, 1e5, 0.0))
+    sensor = TrackSensor("rail", "vertical", x0, "left", ChannelKey("deck_rel_rail_disp"),
+                         relative_to_girder=True)
+    ptr, idx, wts = sensor_rows(ts, rail_dof_table(ts), (sensor,))
+    got = float(wts[ptr[0]:ptr[1]] @ u[idx[ptr[0]:ptr[1]]])
+    span = next(k for k, xs in enumerate(ts.girder_x) if xs[0] <= x0 <= xs[-1])
+    j = int(np.argmin(np.abs(ts.girder_x[span] - x0)))
+    assert abs(ts.girder_x[span][j] - x0) < 1e-9
+    d = ts.girder_dofs[span]
+    below = u[d["w"][j]] + ts.rail_y["left"] * u[d["phi"][j]]
+    expected = ts.rail_head_displacement(u, "left", x0)[0] - below
+    assert abs(u[d["phi"][j]]) > 1e-6 * abs(below)  # the girder does roll under this load
+    assert got == pytest.approx(expected, rel=1e-12)
