@@ -12,7 +12,10 @@ vertical and lateral bending plus St Venant torsion about its shear centre, on f
 their real positions with vertical, lateral and roll rates acting at the rail foot; each slab a
 beam in vertical and lateral bending and torsion about its centroid (the thin-plate slab of
 seed 002 eq. (4) reduced to a beam: no cross-wise bending), on isolators at their lateral
-positions under the slab (vertical + lateral rates) and side isolators at its ends. Loss factors
+positions under the slab (vertical + lateral rates) and side isolators at its ends; on a viaduct
+each span a girder in vertical and lateral bending and torsion about its centroid on bearings at
+their lateral positions (:func:`_add_girders`), the isolators then between slab and girder at
+their real positions (:func:`_add_isolators`). Loss factors
 as stiffness-proportional damping at a reference frequency per direction, as in the vertical
 model (:mod:`fstcheck.track.assemble`): rail pinned-pinned mode on the fastener spacing in each
 bending plane and in torsion (omega = (pi/s) sqrt(GJ/(rho I_p))), slab first free-free mode in
