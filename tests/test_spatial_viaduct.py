@@ -111,6 +111,24 @@ def test_girder_static_midspan_deflections_and_torsion():
         assert got == pytest.approx(expected, rel=1e-9)
 
 
+def test_bearings_lateral_force_below_the_centroid_rolls_the_girder():
+    """Bearings' lateral force ``bearing_depth`` d = 1 m below the centroid, lateral load P at
+    midspan at the centroid: each end carries P/2 at depth d, a torque (P/2) d that the bearing
+    pair holds by k_z b^2 phi (no torque along the span, phi uniform): phi = P d/(2 k_z b^2),
+    v_mid = P L^3/(48 EI_z) + P/(2 k_y) + phi d (statics, u_y = v - phi z at the bearing seat).
+    Exact nodally: 1e-9 relative (measured ~1e-13)."""
+    L, k_z, k_y, P, d = 24.0, 3.39e9, 3.0e8, 1.0e5, 1.0
+    mats, first, ids, x = _girder(L, k_z, k_y, depth=d)
+    f = np.zeros(mats["K"].shape[0])
+    f[_dof(first, ids, x, L / 2, "v")] = P
+    u = sla.spsolve(mats["K"].tocsc(), f)
+    phi = P * d / (2 * k_z * B * B)
+    v_mid = P * L ** 3 / (48 * E * I_Z) + P / (2 * k_y) + phi * d
+    for at in (0.0, L / 2, L):
+        assert u[_dof(first, ids, x, at, "phi")] == pytest.approx(phi, rel=1e-9)
+    assert u[_dof(first, ids, x, L / 2, "v")] == pytest.approx(v_mid, rel=1e-9)
+
+
 def test_girder_first_frequencies_against_the_closed_forms():
     """Near-rigid bearings (1e14 N/m): first vertical, lateral and torsional frequencies of the
     simply supported span. Bending (Hermite cubic, 1 m elements on 24 m): measured -3e-8
