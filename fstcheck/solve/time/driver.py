@@ -27,8 +27,8 @@ from fstcheck.estimate import reduction_factor
 from fstcheck.solve.time.record_sink import RecordSink
 from fstcheck.solve.time.sensors import _define_sensors, define_sensors, pack_sensors
 from fstcheck.solve.time.structs import DIVERGED, INTEGRATORS, LEFT_TRACK, NEWMARK, OK, Records, new_work
-from fstcheck.solve.time.timeline import (WINDOW_FRONT_MARGINS, WINDOW_REAR_MARGINS, Timeline, check_length,
-                                          clamp_front, make_timeline, rear_margin, required_length,
+from fstcheck.solve.time.timeline import (WINDOW_FRONT_MARGINS, WINDOW_REAR_MARGINS, Timeline, anchor_rear,
+                                          check_length, clamp_front, make_timeline, rear_margin, required_length,
                                           window_length)
 from fstcheck.track.assemble import TrackSystem
 from fstcheck.vehicle.vertical import VerticalVehicle
@@ -116,9 +116,12 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     tl = make_timeline(vehicle, lead_in, distance, margin, window, track.period)
     check_length(track, tl, margin, window)
     irr = as_irregularity(irregularity)
+    rear = None
+    if window:  # the rear cell's dropped elements held behind it, not a free rail end
+        track, *rear = anchor_rear(track)
     bw = track.bandwidth()
     wx0 = tl.x_lead0 + vehicle.wheel_offsets
-    T = track_arrays(track, dt, bw, window, tl.x_lead0 + track.period)
+    T = track_arrays(track, dt, bw, window, tl.x_lead0 + track.period, rear)
     Vh = vehicle_arrays(vehicle, dt, wx0, speed)
     S, groups = define_sensors(track, tl.zone)
     reach = float(margin if group_reach is None else group_reach)

@@ -72,8 +72,11 @@ class StaticSolver:
         return u_s, q_s
 
 
-def track_arrays(track: TrackSystem, dt: float, bandwidth: int, window: bool, shift_at: float) -> TrackArrays:
-    """Banded matrices of ``track`` for time step dt (s); ``shift_at`` (m) see TrackArrays."""
+def track_arrays(track: TrackSystem, dt: float, bandwidth: int, window: bool, shift_at: float,
+                 rear: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> TrackArrays:
+    """Banded matrices of ``track`` for time step dt (s); ``shift_at`` (m) and ``rear`` (a moving
+    window's held rear boundary, the last three of :func:`.timeline.anchor_rear`; None: none) see
+    TrackArrays."""
     bw = bandwidth
     C = track.C.tocsr()
     C.sum_duplicates()
@@ -82,11 +85,14 @@ def track_arrays(track: TrackSystem, dt: float, bandwidth: int, window: bool, sh
     UM, inv_dM = factor_rows(track.M, bw)
     UK, inv_dK = factor_rows(track.K, bw)
     K_eff = track.K + (2.0 / dt) * track.C + (4.0 / dt ** 2) * track.M
+    if rear is None:
+        rear = (np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 0)))
     return TrackArrays(split_factor(K_eff, bw), full_rows(track.M, bw), full_rows(track.K, bw),
                        Ccoo.row.astype(np.int64), Ccoo.col.astype(np.int64), Ccoo.data.astype(float),
                        UM, inv_dM, UK, inv_dK, track.rail_x.astype(float), track.rail_w.astype(np.int64),
                        int(track.cell_dofs if window else 0), float(track.period),
-                       int((len(track.rail_x) - 1) // max(track.n_cells, 1)), float(shift_at))
+                       int((len(track.rail_x) - 1) // max(track.n_cells, 1)), float(shift_at),
+                       *rear)
 
 
 def vehicle_arrays(vehicle: VerticalVehicle, dt: float, wheel_x0: np.ndarray, speed: float) -> VehicleArrays:
@@ -123,6 +129,7 @@ def initial_state(static: StaticSolver, T: TrackArrays, Vh: VehicleArrays, n_gro
                qdd0.copy(), np.full(nw, float(static.contact.kernel_params()[3])), np.zeros((4 * nw, n)),
                np.zeros(4 * nw, np.int64), np.zeros(4 * nw, np.int64), np.zeros((4 * nw, n_static)),
                -np.ones(nw, np.int64), np.zeros(nw, np.int64), g_start.copy(), g_start.copy(),
-               np.zeros(1, np.int64), np.zeros(1), np.zeros(nw, np.int64), np.zeros(2, np.int64))
+               np.zeros(1, np.int64), np.zeros(1), np.zeros(nw, np.int64), np.zeros(2, np.int64),
+               np.zeros(T.rear_dofs.shape[0]))
     st.y1[bwm:bwm + n] = (4.0 / (dt * dt)) * st.u + (4.0 / dt) * st.v + st.a  # kernel's _newmark_y1
     return st

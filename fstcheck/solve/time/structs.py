@@ -40,6 +40,9 @@ class TrackArrays(NamedTuple):
     period: float  # cell length (m)
     elements_per_cell: int  # rail elements per cell
     shift_at: float  # the window shifts when the leading wheel passes origin + shift_at (m)
+    rear_dofs: np.ndarray  # moving window's rear boundary (timeline.anchor_rear): loaded DOFs,
+    held_dofs: np.ndarray  # the held DOFs of the cell about to be dropped (before the shift)
+    held_k: np.ndarray  # and their coupling K_ab (N/m, N/rad); empty on a fixed track
 
 
 class VehicleArrays(NamedTuple):
@@ -121,6 +124,7 @@ class State(NamedTuple):
     origin: np.ndarray  # [x of the window's origin] (m)
     loss: np.ndarray  # contact-loss steps per wheel
     status: np.ndarray  # [code, step]
+    rear_load: np.ndarray  # load -K_ab u_held (N, N m) on T.rear_dofs (moving window)
 
 
 class Work(NamedTuple):

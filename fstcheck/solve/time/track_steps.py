@@ -37,15 +37,36 @@ def _newmark_y1(st, dt):
 
 
 @njit(cache=True, inline="always")
+def _hold_rear(T, st):
+    """Before a shift: the load b = -K_ab u_b (N, N m) on the next first cell of the DOFs b of
+    the cell about to be dropped, held at their present displacement (timeline.anchor_rear)."""
+    for i in range(T.rear_dofs.shape[0]):
+        acc = 0.0
+        for j in range(T.held_dofs.shape[0]):
+            acc += T.held_k[i, j] * st.u[T.held_dofs[j]]
+        st.rear_load[i] = -acc
+
+
+@njit(cache=True, inline="always")
+def _add_rear_load(T, st, r):
+    """r += b, the held rear cell's load on the window's first cell (none on a fixed track)."""
+    for i in range(T.rear_dofs.shape[0]):
+        r[T.rear_dofs[i]] += st.rear_load[i]
+
+
+@njit(cache=True, inline="always")
 def shift_window(T, Vh, st, w, t1, dt, solve):
     """Moving window: when the leading wheel has advanced one cell, drop the rear cell, append
-    a cell at rest in front, and set the accelerations consistent with the equations of motion
-    of the new window, M a = sum N_j P_j - K u - C v (the average-acceleration rule would
-    otherwise carry the cut's inconsistency as a non-decaying Nyquist oscillation of a).
-    ``solve``: the banded.band_solver of the track's factor width."""
+    a cell at rest in front, hold the dropped cell's nodes that join the new first cell at their
+    present displacement (their load b, :func:`_hold_rear`) and set the accelerations
+    consistent with the equations of motion of the new window, M a = sum N_j P_j + b - K u - C v
+    (the average-acceleration rule would otherwise carry the cut's inconsistency as a
+    non-decaying Nyquist oscillation of a). ``solve``: the banded.band_solver of the track's
+    factor width."""
     nP = T.cell_dofs
     if nP <= 0 or Vh.wheel_x0[0] + Vh.speed * t1 - st.origin[0] <= T.shift_at:
         return
+    _hold_rear(T, st)
     u, v, a, y1 = st.u, st.v, st.a, st.y1
     n = u.shape[0]
     bwm = (y1.shape[0] - n) // 2
@@ -78,15 +99,17 @@ def shift_window(T, Vh, st, w, t1, dt, solve):
         r[T.rail_w[e] + 1] += w.N[j, 1] * st.P[j]
         r[T.rail_w[e + 1]] += w.N[j, 2] * st.P[j]
         r[T.rail_w[e + 1] + 1] += w.N[j, 3] * st.P[j]
+    _add_rear_load(T, st, r)
     solve(T.M_factor, T.M_inv_d, r, a)
     _newmark_y1(st, dt)
 
 
 @njit(cache=True, inline="always")
 def track_predictor(T, st, w, dt, split):
-    """u* (no contact forces): K_eff u* = M y1 + C (a1 u + v), y1 = a0 u + a2 v + a formed with
-    the last state update."""
+    """u* (no contact forces): K_eff u* = M y1 + C (a1 u + v) + b, y1 = a0 u + a2 v + a formed
+    with the last state update, b the held rear cell's load on a moving window."""
     band_coo_matvec(T.M_rows, st.y1, T.c_row, T.c_col, T.c_val, 2.0 / dt, st.u, st.v, w.r)
+    _add_rear_load(T, st, w.r)
     _split(T, w.r, w.us, w.sep, split)
 
 
