@@ -80,16 +80,18 @@ def test_rear_rail_node_against_the_euler_bernoulli_element():
     assert sorted(cols) == sorted(held + [last_slab])
 
 
-def test_window_rear_past_the_slab_joint_gives_the_full_track_indicators():
-    """Seed 002 3.6 m FST, straight-200 (200 km/h), vertical model, 170 m evaluated: the
-    window's rear passes the slab-joint rail sensor (asserted) and every indicator equals the
-    full track's: rail acceleration RMS within 1 % (measured -0.083 %; +101 % before the rear
-    was held, the free end ringing at the joint sensor), the others within 5e-6 (measured
-    5.3e-7 at most, the fastener force; the window's documented accuracy is 1e-4)."""
+@pytest.mark.parametrize("integrator", ["zhai", "newmark"])
+def test_window_rear_past_the_slab_joint_gives_the_full_track_indicators(integrator):
+    """Seed 002 3.6 m FST, straight-200 (200 km/h), vertical model, 170 m evaluated, both
+    vehicle integrators: the window's rear passes the slab-joint rail sensor (asserted) and every
+    indicator equals the full track's: rail acceleration RMS within 1 % (measured -0.083 % with
+    either; +101 % before the rear was held, the free end ringing at the joint sensor), the
+    others within 5e-6 (measured 5.3e-7 at most, the fastener force; the window's documented
+    accuracy is 1e-4)."""
     values = {}
     for window in (True, False):
         case = load_case(CASE, overrides={"run.moving_window": window, "run.model": "vertical",
-                                          "run.distance": "170 m"})
+                                          "run.distance": "170 m", "run.integrator": integrator})
         conds = [c for c in case.conditions if c.name == "straight-200"]
         if window:
             m = build_vertical_model(case, conds[0])
