@@ -43,8 +43,9 @@ def test_model_chooses_the_window_by_default(stem, window):
 def test_default_window_gives_the_full_track_indicators():
     """Seed 002 4.8 m, 120 m evaluated, its three straight conditions: the default (a 1578-DOF
     window) against ``run.moving_window = false`` (2506 DOFs). Documented accuracy of the window
-    (docs/validation.md): maxima 0.5 %, RMS accelerations 5 %. Measured: rail acceleration RMS
-    -0.24 %, every other indicator within 1.3e-5 (fastener force); asserted 1 % and 1e-4."""
+    (docs/validation.md): maxima 0.5 %, RMS accelerations 5 %. Measured (held rear end): rail
+    acceleration RMS -0.25 %, every other indicator within 1.7e-5 (fastener force); asserted 1 %
+    and 1e-4."""
     values, windows = {}, {}
     for w in (None, False):
         case = load_case(REF, overrides={"run.moving_window": w, "run.distance": "120 m",

@@ -13,12 +13,14 @@ import scipy.sparse as sp
 from fstcheck.track.assemble import TrackSystem
 from fstcheck.vehicle.vertical import VerticalVehicle
 
-#: Behind and ahead of the train the moving window keeps this many margins. Dropping a cell
-#: releases the rail behind the train (a transient that runs forward along the rail), appending
-#: one releases the clamp in front. Rail acceleration RMS, window vs full track, 160 km/h, margin
-#: 20 m (tests/test_solver_dynamic.py::test_moving_window_matches_full_track): rear 2 x margin ->
-#: +1.1 % on the seed 002 FST (4.9 m cells) but +16.5 % on the seed 001 FST (12 m cells);
-#: rear 3 x -> +1.3 % and +3.1 %; front 3 x instead of 2 x changes < 1 %.
+#: Behind and ahead of the train the moving window keeps this many margins. Appending a cell
+#: releases the clamp in front; dropping one released, until the rear was held
+#: (:func:`anchor_rear`), the rail behind the train (a transient that ran forward along the rail).
+#: Largest rail acceleration RMS error, window vs full track, 160 km/h, margin 20 m
+#: (tests/test_solver_dynamic.py::test_moving_window_matches_full_track), free rear end: rear
+#: 2 x margin -> +0.7 % on the seed 002 FST (4.9 m cells) but +19 % on the seed 001 FST (12 m
+#: cells), rear 3 x -> +0.6 % and +3.2 %; held rear end: 2 x -> +0.5 % and +3.4 %, 3 x -> +0.5 %
+#: and +3.1 %; front 3 x instead of 2 x changes < 1 %.
 WINDOW_REAR_MARGINS = 3.0
 WINDOW_FRONT_MARGINS = 2.0
 #: Stiffness (N/m, N m/rad) of the springs that clamp a moving window's front rail end.
