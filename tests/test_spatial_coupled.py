@@ -168,8 +168,8 @@ def test_inputs_that_do_not_fit_raise_case_errors(static_run):
     """A run longer than the track, an excitation shorter than the run, a zero time step, an
     integrator or start the solver does not have: CaseError naming it."""
     _, inp, _ = static_run
-    with pytest.raises(CaseError, match="zhai"):
-        run_coupled(replace(inp, integrator="newmark"))
+    with pytest.raises(CaseError, match="integrator"):
+        run_coupled(replace(inp, integrator="rk4"))
     with pytest.raises(CaseError, match="start"):
         run_coupled(inp, start="moving")
     with pytest.raises(CaseError, match="build a longer track"):
