@@ -10,7 +10,7 @@ wheelset DOFs), both velocities by Newmark's rule 2/h (x - x_n) - xd_n, and the 
 x = Phi(r, q_w) per wheelset: f from its lateral and vertical forces, Q from all its forces and
 moments (longitudinal creep forces and spin moments included). Damped Newton as
 :func:`.coupled_contact.contact_solve`, the Jacobian J = I - D blockdiag(A, A_car) with
-D = dPhi/d(r_w, q_w) (8 x 8 per wheelset) by forward differences.
+D = dPhi/d(r_w, q_w) (8 x 8 per wheelset) by forward differences (:func:`_jacobian`).
 """
 from __future__ import annotations
 
@@ -19,7 +19,6 @@ from numba import njit
 from fstcheck.contact.layer import WHEEL_COLUMN
 from fstcheck.solve.spatial.coupled_contact import FAIL_NEWTON, _rails_from, wheelset_phi
 from fstcheck.solve.spatial.rigid_kernel import add_wheelset_forces
-from fstcheck.solve.time.kernel import _solve_small
 
 _FY, _FZ = WHEEL_COLUMN["force_y"], WHEEL_COLUMN["force_z"]
 #: finite-difference step of the Jacobian (m for the rails and y, z; rad for roll and yaw)
@@ -27,7 +26,7 @@ _FD_STEP = 1.0e-9
 _MAX_NEWTON = 60
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _wheelset_out(w, V, cn, st, wheels, phi_f, out):
     """out[4w ... 4w+3] = phi_f (rail forces) and out[n_f + 4w ...] = the generalised forces of
     ``wheels`` on the wheelset's (y, z, roll, yaw) DOFs."""
@@ -41,7 +40,7 @@ def _wheelset_out(w, V, cn, st, wheels, phi_f, out):
         out[n_f + 4 * w + m] = cn.Qg[cn.wdofs[4 * w + m]]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _car_from(cn, h):
     """q_try = q* + A_car Q at the wheelset DOFs, qd_try by Newmark's rule."""
     n_f = cn.Ac.shape[0]
@@ -73,34 +72,55 @@ def _residual(n, V, C, cn, st, wk, h):
 
 
 @njit(cache=True)
-def _perturbed(w, c, step, V, cn, wk, h):
-    """Add ``step`` to input c of wheelset w (0-3 its rails' y_L, z_L, y_R, z_R; 4-7 its y, z,
-    roll, yaw), with the Newmark velocity 2/h of it."""
+def _fd_column(w, c, n, V, C, wk, wdofs, q_try, qd_try, phi, phi_p, Qg, rec, D, h):
+    """D[:, c] of wheelset w's block by a forward difference of _FD_STEP in its input c (0-3
+    the rails' y_L, z_L, y_R, z_R, 4-7 the wheelset's y, z, roll, yaw; with the Newmark
+    velocity 2/h of it). Plain arrays, not the NamedTuples: a call passing those costs a
+    reference count per field."""
+    n_f = wdofs.shape[0]
+    d = wdofs[4 * w + c - 4] if c >= 4 else 0
     if c < 4:
-        wk.rr[4 * w + c] += step
-        wk.rd[4 * w + c] += 2.0 / h * step
+        wk.rr[4 * w + c] += _FD_STEP
+        wk.rd[4 * w + c] += 2.0 / h * _FD_STEP
     else:
-        d = cn.wdofs[4 * w + c - 4]
-        cn.q_try[d] += step
-        cn.qd_try[d] += 2.0 / h * step
+        q_try[d] += _FD_STEP
+        qd_try[d] += 2.0 / h * _FD_STEP
+    wheelset_phi(w, q_try, qd_try, n, V, C, wk.rr, wk.rd, wk, wk.wheels_p, wk.phi_p)
+    if c < 4:
+        wk.rr[4 * w + c] -= _FD_STEP
+        wk.rd[4 * w + c] -= 2.0 / h * _FD_STEP
+    else:
+        q_try[d] -= _FD_STEP
+        qd_try[d] -= 2.0 / h * _FD_STEP
+    dofs = V[12]
+    for m in range(5):
+        Qg[dofs[w, m]] = 0.0
+    add_wheelset_forces(wk.wheels_p, w, dofs, Qg, rec)
+    for m in range(4):
+        o = 4 * w + m
+        D[o, c] = (wk.phi_p[o] - phi[o]) / _FD_STEP
+        D[n_f + o, c] = (Qg[wdofs[o]] - phi[n_f + o]) / _FD_STEP
 
 
 @njit(cache=True)
 def _jacobian(n, V, C, cn, st, wk, h):
-    """J = I - D blockdiag(A, A_car), D = dPhi/d(r_w, q_w) per wheelset by forward differences
-    at the inputs of the last residual, whose Phi is cn.phi."""
+    """J = I - D blockdiag(A, A_car), D = dPhi/d(r_w, q_w) per wheelset at the inputs of the
+    last residual (whose Phi is cn.phi). The layer sees a wheelset's lateral position and
+    velocity relative to the mean of its rails' and its vertical position relative to each
+    rail (:func:`.rigid_kernel.wheelset_contact`), so D's columns of the rails' y_R and of the
+    wheelset's y are those of y_L times 1 and -2, the wheelset's z column minus the sum of the
+    rails' z columns; y_L, z_L, z_R, roll and yaw by forward differences (5 layer calls)."""
     n_f = cn.Ac.shape[0]
     D, J, A, Ac = cn.D, cn.J, wk.A, cn.Ac
     for w in range(n_f // 4):
-        for c in range(8):
-            _perturbed(w, c, _FD_STEP, V, cn, wk, h)
-            wheelset_phi(w, cn.q_try, cn.qd_try, n, V, C, wk.rr, wk.rd, wk, wk.wheels_p, wk.phi_p)
-            _wheelset_out(w, V, cn, st, wk.wheels_p, wk.phi_p, cn.phi_p)
-            _perturbed(w, c, -_FD_STEP, V, cn, wk, h)
-            for m in range(4):
-                D[4 * w + m, c] = (cn.phi_p[4 * w + m] - cn.phi[4 * w + m]) / _FD_STEP
-                D[n_f + 4 * w + m, c] = (cn.phi_p[n_f + 4 * w + m]
-                                         - cn.phi[n_f + 4 * w + m]) / _FD_STEP
+        for c in (0, 1, 3, 6, 7):
+            _fd_column(w, c, n, V, C, wk, cn.wdofs, cn.q_try, cn.qd_try, cn.phi, cn.phi_p,
+                       cn.Qg, cn.rec, D, h)
+        for m in range(4):
+            for o in (4 * w + m, n_f + 4 * w + m):
+                D[o, 2] = D[o, 0]
+                D[o, 4] = -2.0 * D[o, 0]
+                D[o, 5] = -(D[o, 1] + D[o, 3])
     for i in range(2 * n_f):
         b = 4 * ((i % n_f) // 4)
         for k in range(n_f):
@@ -115,12 +135,60 @@ def _jacobian(n, V, C, cn, st, wk, h):
 
 
 @njit(cache=True)
+def _lu_factor(J, piv):
+    """J = P L U in place (Gaussian elimination with partial pivoting; Golub & Van Loan (2013),
+    Matrix Computations, alg. 3.4.1), the row order into piv."""
+    n = J.shape[0]
+    for k in range(n):
+        p = k
+        for i in range(k + 1, n):
+            if abs(J[i, k]) > abs(J[p, k]):
+                p = i
+        piv[k] = p
+        if p != k:
+            for j in range(n):
+                t = J[k, j]
+                J[k, j] = J[p, j]
+                J[p, j] = t
+        for i in range(k + 1, n):
+            J[i, k] /= J[k, k]
+            f = J[i, k]
+            for j in range(k + 1, n):
+                J[i, j] -= f * J[k, j]
+
+
+@njit(cache=True)
+def _lu_solve(LU, piv, b, x):
+    """x = J^-1 b from :func:`_lu_factor`'s LU and piv (b unchanged)."""
+    n = b.shape[0]
+    for i in range(n):
+        x[i] = b[i]
+    for k in range(n):
+        p = piv[k]
+        if p != k:
+            t = x[k]
+            x[k] = x[p]
+            x[p] = t
+    for i in range(n):
+        s = x[i]
+        for j in range(i):
+            s -= LU[i, j] * x[j]
+        x[i] = s
+    for i in range(n - 1, -1, -1):
+        s = x[i]
+        for j in range(i + 1, n):
+            s -= LU[i, j] * x[j]
+        x[i] = s / LU[i, i]
+
+
+@njit(cache=True)
 def car_contact_solve(n, V, C, cn, st, wk, h):
     """x = Phi(x) by damped Newton from the last step's x (module docstring; the rules of
-    :func:`.coupled_contact.contact_solve`: a new Jacobian when the residual fell by less than
-    4x, else chord steps; a rising residual halves the step up to 8 times; at the tread/flange
-    friction switch the iterate of least residual below C.fallback is taken and counted in
-    st.status[4]). The layer's outputs go to st.wheels, f to st.f; Jacobians and iterations are
+    :func:`.coupled_contact.contact_solve`): a new Jacobian, factored once
+    (:func:`_lu_factor`), when the residual fell by less than 4x, else chord steps with the
+    last factors; a rising residual halves the step up to 8 times; at the tread/flange friction
+    switch the iterate of least residual below C.fallback is taken and counted in
+    st.status[4]. The layer's outputs go to st.wheels, f to st.f; Jacobians and iterations are
     counted (st.status[2], [3]). Returns a status (0, the layer's, or FAIL_NEWTON)."""
     x, res, dx, best = cn.x, cn.res, cn.dx, cn.best
     n_f = cn.Ac.shape[0]
@@ -152,10 +220,11 @@ def car_contact_solve(n, V, C, cn, st, wk, h):
             continue
         if it == 0 or halvings > 0 or err > 0.25 * err_old:
             _jacobian(n, V, C, cn, st, wk, h)
+            _lu_factor(cn.J, cn.piv)
             st.status[2] += 1
         halvings = 0
         err_old = err
-        _solve_small(cn.J, res, cn.Jw, dx)
+        _lu_solve(cn.J, cn.piv, res, dx)
         for i in range(x.shape[0]):
             x[i] += dx[i]
     if err_best > C.fallback:

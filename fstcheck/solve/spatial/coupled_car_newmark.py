@@ -84,7 +84,7 @@ class CarNewmark(NamedTuple):
     best: np.ndarray
     D: np.ndarray
     J: np.ndarray
-    Jw: np.ndarray
+    piv: np.ndarray
 
 
 def car_newmark_arrays(vehicle, h: float) -> CarNewmark:
@@ -109,7 +109,7 @@ def car_newmark_arrays(vehicle, h: float) -> CarNewmark:
         qd_n=z(n_v), q_star=z(n_v), q_try=z(n_v), qd_try=z(n_v), rhs=z(n_v), F0=z(B.shape[0]),
         Qg=z(n_v), rec=z((n_w, 2, 4)), phi=z(2 * n_f), phi_p=z(2 * n_f), res=z(2 * n_f),
         dx=z(2 * n_f), best=z(2 * n_f), D=z((2 * n_f, 8)), J=z((2 * n_f, 2 * n_f)),
-        Jw=z((2 * n_f, 2 * n_f)))
+        piv=z(2 * n_f, np.int64))
 
 
 @njit(cache=True)
@@ -171,10 +171,15 @@ def car_predict(V, cn, st, n, h):
             e_n += B_m[j, i] * (qd[i] + qdc0[i])
             e_c += B_m[j, i] * (qdc1[i] - a1 * q[i] - qd[i])
         cn.F0[j] = cn.decay[j] * st.F[j] + cn.half_c[j] * (e_n + e_c)
-        r -= cn.F0[j] * B_m[j]
+        for i in range(q.shape[0]):
+            r[i] -= cn.F0[j] * B_m[j, i]
     for j in range(B_s.shape[0]):
         if cn.branch[j] != 0:
-            r -= k_s[j] * (B_s[j] @ qc - ref_s[j] - cn.branch[j] * gap[j]) * B_s[j]
+            f = -ref_s[j] - cn.branch[j] * gap[j]
+            for i in range(q.shape[0]):
+                f += B_s[j, i] * qc[i]
+            for i in range(q.shape[0]):
+                r[i] -= k_s[j] * f * B_s[j, i]
     for d in held:
         cn.q_try[d] = q[d] + h * qd[d]
     for d in held:
@@ -208,7 +213,10 @@ def car_correct(n, V, cn, st, wk, h):
         qd[i] = a1 * (s - cn.q_n[i]) - cn.qd_n[i]
         q[i] = s
     for j in range(B_m.shape[0]):
-        st.F[j] = cn.F0[j] + a1 * cn.half_c[j] * (B_m[j] @ q)
+        e = 0.0
+        for i in range(q.shape[0]):
+            e += B_m[j, i] * q[i]
+        st.F[j] = cn.F0[j] + a1 * cn.half_c[j] * e
     vehicle_acceleration(V, q, qd, st.F, n + 1, st, wk, st.qdd)
 
 
