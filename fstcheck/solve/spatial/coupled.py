@@ -7,8 +7,10 @@ Per step: Zhai's explicit predictor of the car (Zhai 1996, IJNME 39:4199, eq. (1
 average-acceleration predictor of the track (Newmark 1959) u* = K_eff^-1 r; the contact forces
 of every wheel on its rail head (lateral, vertical) solved implicitly through the track's
 flexibility, f = Phi(r* + A f), A = G^T K_eff^-1 G; the track corrector u = u* + K_eff^-1 G f
-and the car's accelerations with the forces equal and opposite. The run starts from the static
-equilibrium of the car on the statically deflected track (:func:`static_state`).
+and the car's accelerations with the forces equal and opposite. ``integrator = "newmark"``: the car
+by average-acceleration Newmark instead, its flexibility at the wheelsets joining the track's in
+the contact solve (:mod:`.coupled_car_newmark`). The run starts from the static equilibrium of
+the car on the statically deflected track (:func:`static_state`).
 """
 from __future__ import annotations
 
