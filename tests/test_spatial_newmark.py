@@ -3,17 +3,19 @@
 runs, time-step convergence of both schemes."""
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
 import pytest
-
 import scipy.linalg as sla
 
 from fstcheck.solve.spatial.coupled import run_coupled
 from fstcheck.solve.spatial.coupled_types import CoupledInputs, RailExcitation
 from fstcheck.solve.spatial.rigid_track import system_from_vehicle
+from fstcheck.track.curve import CurveLayout
 from fstcheck.vehicle.spatial import dof, wheelset_dofs
+from fstcheck.vocab import G as G_ACCEL
 from tests.test_spatial_coupled import crh6, flat_excitation, s1002_layer, seed002_track
 
 H = 1e-4
@@ -199,3 +201,38 @@ def test_emergency_springs_engaged_in_the_bounce_keep_newmarks_relation_and_zhai
     assert relation < 2e-10
     assert paths["newmark", 1e-3] < 0.03
     assert paths["newmark", 2.5e-4] < 3e-3
+
+
+@pytest.mark.slow
+def test_newmark_car_in_a_curve_with_flange_contact():
+    """CRH6 entering R 1000 m with 100 mm cant (20 m transition) at the speed of 0.5 m/s^2
+    unbalanced lateral acceleration (34 m/s), flat rails, 0.3 s: flange contact and steps at
+    the tread/flange friction switch (set-valued there, so the largest differences sit at those
+    steps), the curve's per-step loads and suspension offsets in both schemes. Against Zhai at
+    h/4 Newmark's errors in P, Q/P, H and the car-body accelerations at h = 1e-4 s are below
+    1.5 times Zhai's (measured 0.98 - 1.05 times; 6.0e-2, 7.0e-2, 4.7e-2 of the range for the
+    wheel forces, at the switch steps), and the car-body accelerations of the two agree within
+    2e-4 of their range (measured 2.0e-5, 2.3e-5)."""
+    radius, cant = 1000.0, 0.1
+    layout = CurveLayout(tangent_in=0.0, transition_in=20.0, circular=500.0, transition_out=0.0,
+                         radius=radius, cant=cant)
+    phi = float(layout.cant_angle(100.0))
+    speed = math.sqrt(radius * (0.5 + G_ACCEL * math.sin(phi)) / math.cos(phi))
+    vehicle = crh6()
+    duration = 0.3
+    base = CoupledInputs(track=seed002_track(50.0 + speed * duration),
+                         vehicle=system_from_vehicle(vehicle),
+                         layer=s1002_layer(vehicle.params.wheel_radius), speed=speed,
+                         time_step=H, duration=duration, x_start=15.0,
+                         excitation=flat_excitation(-5.0, 60.0 + speed * duration), curve=layout)
+    runs = {(k, h): indicators(run_coupled(replace(base, integrator=k, time_step=h,
+                                                   record_every=int(round(1e-3 / h)))))
+            for k, h in (("zhai", H), ("newmark", H), ("zhai", H / 4))}
+    ref = runs["zhai", H / 4]
+    for name in ref:
+        e_z, e_n = error(runs["zhai", H][name], ref[name]), error(runs["newmark", H][name], ref[name])
+        between = error(runs["newmark", H][name], runs["zhai", H][name])
+        print(f"{name}: Zhai {e_z:.2e}, Newmark {e_n:.2e}, Newmark-Zhai {between:.2e}")
+        assert e_n < 1.5 * e_z
+        if name.startswith("body"):
+            assert between < 2e-4
