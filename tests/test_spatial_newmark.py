@@ -236,3 +236,26 @@ def test_newmark_car_in_a_curve_with_flange_contact():
         assert e_n < 1.5 * e_z
         if name.startswith("body"):
             assert between < 2e-4
+
+
+@pytest.mark.slow
+def test_newmark_car_on_the_moving_window():
+    """CRH6 at 50 m/s, 0.6 s (30 m: several window shifts) over the 0.5 mm / 5 m vertical (80 %
+    right) and 0.3 mm / 8 m lateral harmonics with Newmark: a 95 m moving window against the
+    120 m full track, wheel loads within 3e-3 of their range (measured 2.40e-3; Zhai's car on
+    the same pair 2.40e-3)."""
+    vehicle = crh6()
+    x = np.arange(-5.0, 160.0, DX)
+    ramp = np.clip((x - 55.0) / 5.0, 0.0, 1.0)
+    z, y = ramp * 5e-4 * np.sin(2 * np.pi * x / 5.0), ramp * 3e-4 * np.sin(2 * np.pi * x / 8.0)
+    full = CoupledInputs(track=seed002_track(120.0), vehicle=system_from_vehicle(vehicle),
+                         layer=s1002_layer(vehicle.params.wheel_radius), speed=50.0,
+                         time_step=H, duration=0.6, x_start=40.0,
+                         excitation=RailExcitation(-5.0, DX, np.stack([z, 0.8 * z], 1),
+                                                   np.stack([y, y], 1)),
+                         record_every=10, integrator="newmark")
+    loads = [-run_coupled(inp).wheel_field("force_z")
+             for inp in (full, replace(full, track=seed002_track(95.0), moving_window=True))]
+    e = error(loads[1], loads[0])
+    print(f"window vs full track (Newmark car): wheel loads {e:.2e} of the range")
+    assert e < 3e-3
