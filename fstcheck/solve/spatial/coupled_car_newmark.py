@@ -229,6 +229,8 @@ def car_step(n, V, C, cn, st, wk, h):
     for p in range(MAX_BRANCH_PASSES):
         car_predict(V, cn, st, n, h)
         status = car_contact_solve(n + 1, V, C, cn, st, wk, h)
+        for i in range(n_v):  # the car's last iterate, for the failure message's wheelset
+            wk.q_new[i] = cn.q_try[i]
         if status != 0:
             return status
         for i in range(n_v):  # q_n+1 of this pass into q_try, for the stops' branches
