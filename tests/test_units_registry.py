@@ -67,8 +67,8 @@ def test_cache_folder_that_cannot_be_created_falls_back_quietly(tmp_path, capfd)
 
 def test_truncated_cache_files_fall_back_quietly(tmp_path, capfd):
     """Cache files cut short (a concurrent first run of two processes, a full disk: pint writes
-    them in place and reads them back unchecked, EOFError) give an uncached registry, not a
-    failure of every command."""
+    them in place and reads them back unchecked, UnpicklingError) give an uncached registry, not
+    a failure of every command."""
     folder = tmp_path / "cache"
     units._registry(folder)
     for f in folder.glob("*.pickle"):
