@@ -42,7 +42,8 @@ from typing import Sequence
 from fstcheck.case.geometry import fastener_offsets, isolator_offsets
 from fstcheck.errors import CaseError
 from fstcheck.model import use_moving_window
-from fstcheck.solve.spatial.work import spatial_track_extent, spatial_work
+from fstcheck.solve.spatial.work import (spatial_track_extent, spatial_work,
+                                          viaduct_slab_and_girder_nodes)
 
 __all__ = ["WorkEstimate", "estimate_condition", "estimate_case", "check_work_size",
            "MAX_WALL_TIME_S", "MAX_MEMORY_BYTES", "default_time_step", "format_duration",
@@ -157,28 +158,35 @@ def _cell(case) -> float:
     return s if case.track.type == "monolithic" else case.track.slab.length + case.track.slab.gap
 
 
+def _slab_points(case) -> list[float]:
+    """Positions (m from the slab start) where the slab mesh has nodes before subdivision: the
+    ends, the middle, the fasteners and the discrete isolators (fstcheck.track.assemble._add_slabs),
+    placed by :mod:`fstcheck.case.geometry` (the case format's round-half-up rule)."""
+    track = case.track
+    length = track.slab.length
+    points = {0.0, length, length / 2, *fastener_offsets(length, track.fastener.spacing)}
+    sup = track.support
+    if sup.kind == "discrete":
+        points.update(isolator_offsets(length, sup.spacing, sup.end_offset))
+    return sorted({round(x, 6) for x in points})
+
+
 def nodes_per_cell(case) -> tuple[int, int]:
     """(rail nodes, slab nodes) per cell of the FE mesh of both models (the placement of
     fstcheck.track.assemble._place and the meshes of ``_add_rail`` and ``_add_slabs``). Rail:
     nodes at the cell ends and the fasteners, ``n_e`` = ``run.rail_elements_per_span`` elements
     per full fastener spacing (at least one per interval); the node at the cell's start counts
-    in the cell. Slab: nodes at the ends, the middle, the fasteners and the discrete isolators,
-    intervals longer than a fastener spacing subdivided. Fasteners and isolators placed by
-    :mod:`fstcheck.case.geometry` (the case format's rule)."""
+    in the cell. Slab: :func:`_slab_points`, intervals longer than a fastener spacing
+    subdivided (on a viaduct also the span ends inside a slab, not counted here)."""
     track = case.track
     s = track.fastener.spacing
     n_e = max(int(case.run.rail_elements_per_span or 2), 1)
     if track.type == "monolithic":
         return 2 * max(round(n_e / 2), 1), 0
-    length = track.slab.length
-    gap = track.slab.gap
+    length, gap = track.slab.length, track.slab.gap
     rail_x = sorted({0.0, length + gap, *(gap / 2 + x for x in fastener_offsets(length, s))})
     rail = sum(max(round(n_e * (b - a) / s), 1) for a, b in zip(rail_x[:-1], rail_x[1:]))
-    points = {0.0, length, length / 2, *fastener_offsets(length, s)}
-    sup = track.support
-    if sup.kind == "discrete":
-        points.update(isolator_offsets(length, sup.spacing, sup.end_offset))
-    xs = sorted({round(x, 6) for x in points})
+    xs = _slab_points(case)
     nodes = 1 + sum(max(math.ceil((b - a) / s - 1e-9), 1) for a, b in zip(xs[:-1], xs[1:]))
     return int(rail), int(nodes)
 
@@ -265,16 +273,22 @@ def estimate_case(case) -> list[WorkEstimate]:
 
 def _spatial_estimate(case, condition) -> WorkEstimate:
     """The vertical estimate's steps and memory with the spatial model's track, DOFs and cost
-    (:func:`fstcheck.solve.spatial.work.spatial_work`); the vertical estimate on a viaduct,
-    which the spatial track does not model (the run then stops with that key's message)."""
+    (:mod:`fstcheck.solve.spatial.work`); on a viaduct the slab and girder nodes counted over
+    the spans (no moving window there)."""
     est = estimate_condition(case, condition)
-    if _bed(case) == "viaduct":
-        return est
     cell = _cell(case)
-    car = _train_length(case.vehicle)
-    length, window = spatial_track_extent(_margin(case), car, case.run.lead_in, case.run.distance,
-                                          cell, getattr(case.run, "moving_window", None), False)
-    work = spatial_work(length, window, cell, *nodes_per_cell(case), est.steps)
+    viaduct = _bed(case) == "viaduct"
+    length, window = spatial_track_extent(_margin(case), _train_length(case.vehicle),
+                                          case.run.lead_in, case.run.distance, cell,
+                                          getattr(case.run, "moving_window", None), viaduct)
+    rail, slab = nodes_per_cell(case)
+    cells = int(round(length / cell))
+    nodes = cells * slab
+    if viaduct and case.track.slab is not None:
+        nodes = sum(viaduct_slab_and_girder_nodes(cells, cell, case.track.slab.gap,
+                                                  _slab_points(case), case.track.fastener.spacing,
+                                                  case.foundation.span))
+    work = spatial_work(length, window, cell, rail, nodes, est.steps)
     return replace(est, track_length_m=work.track_length_m, dofs=work.dofs,
                    moving_window=work.moving_window, wall_time_s=work.wall_time_s)
 

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from fstcheck.case import load_case
-from fstcheck.estimate import estimate_case, estimate_condition
+from fstcheck.estimate import estimate_case
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -99,9 +99,48 @@ def test_copied_constants_equal_the_builders():
     assert car.n_dofs == work.VEHICLE_DOFS
 
 
-def test_viaduct_keeps_the_vertical_estimate():
-    """The spatial track has no viaduct deck (the model refuses it): a spatial condition on the
-    seed 000 viaduct is estimated as the vertical model's."""
-    case = load_case(ROOT / "cases" / "seed000-viaduct-light-fst.toml")
-    case = case.model_copy(update={"run": case.run.model_copy(update={"model": "spatial"})})
-    assert estimate_case(case)[0] == estimate_condition(case, case.conditions[0])
+def _viaduct_case(tmp_path: Path, distance: str):
+    from test_spatial_viaduct import CASE, SPATIAL_KEYS  # the seed 000 case with girder keys
+
+    p = tmp_path / "viaduct.toml"
+    p.write_text(f'extends = "{CASE.as_posix()}"\nschema = 1\nname = "v"\n{SPATIAL_KEYS}\n'
+                 f'[run]\nmodel = "spatial"\ndistance = "{distance}"\n', encoding="utf-8")
+    return load_case(p)
+
+
+@pytest.mark.parametrize("distance", ["60 m", "300 m"])
+def test_viaduct_count_equals_the_built_track(tmp_path, distance):
+    """Reference: build_spatial_track of the seed 000 viaduct (25 m slabs with 0.02 m joints on
+    25 m spans, so span ends fall inside slabs further along) with the girder keys of
+    tests/test_spatial_viaduct.py: n_dofs + 35, track length, no window. Tolerance: none (exact;
+    measured 10 290 and 24 740 DOFs, equal)."""
+    from fstcheck.model import default_margin
+    from fstcheck.solve.spatial.from_case import track_extent
+    from fstcheck.track import track_spec_from_case
+    from fstcheck.track.spatial_assemble import build_spatial_track
+    from fstcheck.track.spatial_case import spatial_track_geometry
+    from fstcheck.vehicle import build_vertical_vehicle
+
+    case = _viaduct_case(tmp_path, distance)
+    spec = track_spec_from_case(case.track, case.foundation, case.run)
+    length, used = track_extent(spec, case.run, build_vertical_vehicle(case.vehicle),
+                                case.run.track_margin or default_margin(spec))
+    track = build_spatial_track(spec, length, spatial_track_geometry(case, None))
+    est = estimate_case(case)[0]
+    assert (est.dofs, est.track_length_m, est.moving_window) == (track.n_dofs + 35, track.length,
+                                                                  used)
+    assert not used
+
+
+def test_long_viaduct_is_scaled_from_its_first_cells(tmp_path, monkeypatch):
+    """Beyond VIADUCT_EXACT_CELLS the slab and girder nodes are scaled from the cells counted:
+    the 300 m seed 000 viaduct (17 cells) scaled from 8 cells against its exact count. Tolerance
+    1 % (measured: +0.59 %, the girder span that reaches past the counted cells; 3 cells +2.4 %,
+    12 cells +0.22 %: the error falls as one span over the cells counted, 500 by default)."""
+    from fstcheck.solve.spatial import work
+
+    case = _viaduct_case(tmp_path, "300 m")
+    exact = estimate_case(case)[0].dofs
+    monkeypatch.setattr(work, "VIADUCT_EXACT_CELLS", 8)
+    scaled = estimate_case(case)[0].dofs
+    assert scaled != exact and abs(scaled / exact - 1) < 0.01
