@@ -12,6 +12,9 @@ Scenarios (each a fresh ``python -m fstcheck.cli ...`` subprocess, timed from st
   the curve conditions need the spatial model and compute nothing) with an empty numba cache
   (a new temporary ``NUMBA_CACHE_DIR`` per run: every kernel compiled);
 * ``warm``: the same run with the numba cache filled (one untimed run first), result cache off;
+* ``warm-one``: one straight condition of that case (160 km/h, 280 m + 25 m lead-in) on the
+  vertical model (``run.model = "vertical"``), numba cache filled, result cache off: the run the
+  start-up work is measured on (docs/performance.md, "Start-up and the size guard");
 * ``cache-hit``: a 40 m monolithic case (seed 004 line 3) served from the result cache;
 * ``refuse``: ``run.distance = "4000 km"`` refused by the size guard (exit 2);
 * ``sweep``, ``sweep-jobs2``: the 18-run seed 002 sweep (slab lengths 3.6/4.8 m x thicknesses
@@ -88,6 +91,10 @@ def _write_cases(tmp: Path, root: Path = ROOT) -> None:
                     'schema = 1\nname = "long-40km"\n[run]\ndistance = "40 km"\nlead_in = "20 m"\n'
                     'moving_window = true\n[[condition]]\nname = "straight-160"\nspeed = "160 km/h"\n',
                     encoding="utf-8")
+    one = tmp / "one-condition.toml"
+    one.write_text(f'extends = "{(cases / "seed002-crh6-fst-4.8m.toml").as_posix()}"\n'
+                   'schema = 1\nname = "one-condition"\n[[condition]]\nname = "straight-160"\n'
+                   'speed = "160 km/h"\n[run]\nmodel = "vertical"\n', encoding="utf-8")
     sweep = tmp / "sweep.toml"
     sweep.write_text(_SWEEP_CASE.format(ref=(cases / "seed002-crh6-fst-3.6m.toml").as_posix(), run=""),
                      encoding="utf-8")
@@ -103,6 +110,8 @@ def scenarios() -> list[Scenario]:
         Scenario("help", ["--help"], warm_up=False, expect=(0,)),
         Scenario("cold", run, warm_up=False, fresh_numba=True, json_out=True),
         Scenario("warm", run, json_out=True),
+        Scenario("warm-one", ["run", "{tmp}/one-condition.toml", "--quiet", "--no-cache", "--json",
+                              "{tmp}/out.json"], json_out=True),
         Scenario("cache-hit", ["run", "{tmp}/mono-40m.toml", "--quiet", "--json", "{tmp}/out.json"],
                  result_cache=True),
         Scenario("refuse", ["run", "{tmp}/huge.toml", "--quiet"], warm_up=False, expect=(2,)),
