@@ -14,7 +14,8 @@ out-of-memory kill. Only the case values are used (no model is built, no solver 
   chooses it (the model's rule itself);
 * DOFs: two per FE node; rail nodes ``run.rail_elements_per_span`` per fastener spacing; slab
   nodes at the ends, the middle, the fasteners and the discrete isolators (:func:`nodes_per_cell`);
-  deck nodes as many as slab nodes (viaduct); conditions that
+  on a viaduct also the span ends inside slabs and the girder nodes (the slab nodes above, <= 1
+  m apart), counted over the spans; conditions that
   :func:`fstcheck.pipeline.resolve_model` gives to the spatial model: its track, five DOFs per
   node and cost (:mod:`fstcheck.solve.spatial.work`), from the same node count;
 * wall time: steps x (A + C x DOFs), A and C calibrated on the machine below;
@@ -30,8 +31,8 @@ Calibration (16 Dec 2026, this machine: Intel Xeon, 2 cores shared with other wo
 4; solver wall time ``solver.wall_time_s`` of 6 runs: seed 002 4.8 m slab at 80/400 m, seed 004
 monolithic at 60/600 m, seed 000 viaduct 60 m, seed 001 80 m): per step A = 4 us, per DOF and
 step C = 0.95e-8 s (monolithic), 1.9e-8 s (floating slab), 1.1e-7 s (slab on a viaduct, wider
-band). The estimate came within -12 % .. +21 % of the measured solver time of those runs; the
-DOFs are exact on ground and 3 % low on the viaduct. On another machine the bound moves with it.
+band). The estimate came within -12 % .. +21 % of the measured solver time of those runs (with the
+viaduct's DOFs then 3 % low; they are now counted exactly). On another machine the bound moves with it.
 """
 from __future__ import annotations
 
@@ -191,6 +192,17 @@ def nodes_per_cell(case) -> tuple[int, int]:
     return int(rail), int(nodes)
 
 
+def _slab_and_girder_nodes(case, cells: int) -> int:
+    """Nodes of the slabs and, on a viaduct, of the girder spans of a track of ``cells`` cells
+    (the same mesh in both models): :func:`nodes_per_cell` per cell on the ground, counted over
+    the spans by :func:`fstcheck.solve.spatial.work.viaduct_slab_and_girder_nodes` on a viaduct."""
+    if _bed(case) != "viaduct" or case.track.slab is None:
+        return cells * nodes_per_cell(case)[1]
+    return sum(viaduct_slab_and_girder_nodes(cells, _cell(case), case.track.slab.gap,
+                                             _slab_points(case), case.track.fastener.spacing,
+                                             case.foundation.span))
+
+
 def _margin(case) -> float:
     """End margin (m): ``run.track_margin``, else 20 m or 1.5 spans on a viaduct, whichever is
     larger (fstcheck.model.default_margin)."""
@@ -225,10 +237,9 @@ def estimate_condition(case, condition) -> WorkEstimate:
     n_lead = round(run.lead_in / (speed * dt))
     n_eval = round(run.distance / (speed * dt))
     length, window = _track(case, _train_length(case.vehicle) + run.lead_in + run.distance)
-    rail, slab = nodes_per_cell(case)
-    cells = length / _cell(case)
+    cells = int(round(length / _cell(case)))
     bed = _bed(case)
-    nodes = cells * (rail + slab * (2 if bed == "viaduct" else 1)) + 1
+    nodes = cells * nodes_per_cell(case)[0] + 1 + _slab_and_girder_nodes(case, cells)
     cars = int(getattr(case.vehicle, "cars", 1) or 1)
     dofs = int(2 * nodes + 10 * cars)
     steps = n_lead + n_eval
@@ -281,14 +292,9 @@ def _spatial_estimate(case, condition) -> WorkEstimate:
     length, window = spatial_track_extent(_margin(case), _train_length(case.vehicle),
                                           case.run.lead_in, case.run.distance, cell,
                                           getattr(case.run, "moving_window", None), viaduct)
-    rail, slab = nodes_per_cell(case)
     cells = int(round(length / cell))
-    nodes = cells * slab
-    if viaduct and case.track.slab is not None:
-        nodes = sum(viaduct_slab_and_girder_nodes(cells, cell, case.track.slab.gap,
-                                                  _slab_points(case), case.track.fastener.spacing,
-                                                  case.foundation.span))
-    work = spatial_work(length, window, cell, rail, nodes, est.steps)
+    work = spatial_work(length, window, cell, nodes_per_cell(case)[0],
+                        _slab_and_girder_nodes(case, cells), est.steps)
     return replace(est, track_length_m=work.track_length_m, dofs=work.dofs,
                    moving_window=work.moving_window, wall_time_s=work.wall_time_s)
 

@@ -27,8 +27,8 @@ def _huge(tmp_path: Path, extra: str = "") -> Path:
 def test_estimate_matches_the_built_model(path):
     """Reference: the model the solver builds (fstcheck.model.build_vertical_model) for the first
     vertical condition of every reference case: time step and steps exact (same rule), track
-    length exact (whole cells), DOFs within 5 % (measured: exact on ground, -3.1 % on the seed 000
-    viaduct, whose deck mesh the estimate takes as the slab mesh)."""
+    length exact (whole cells), DOFs exact (measured: exact on all 12, the seed 000 viaduct's
+    girder spans counted node by node; it was -3.1 % when the deck was taken as the slab mesh)."""
     from fstcheck.model import build_vertical_model
 
     case = load_case(path)
@@ -43,7 +43,7 @@ def test_estimate_matches_the_built_model(path):
     assert est.steps == steps
     assert est.moving_window == m.window
     assert est.track_length_m == pytest.approx(m.track.length, rel=1e-9)
-    assert abs(est.dofs / dofs - 1) < 0.05, (est.dofs, dofs)
+    assert est.dofs == dofs
 
 
 def test_reference_cases_pass_the_guard():
