@@ -16,6 +16,7 @@ import click
 import typer
 
 from fstcheck._version import __version__
+from fstcheck.cli.fast_exit import can_exit_now, exit_now
 from fstcheck.errors import FstcheckError
 
 __all__ = ["app", "build_app", "main", "COMMAND_MODULES"]
@@ -75,7 +76,18 @@ def _show_solver_notices() -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Console-script entry point: maps fstcheck errors to exit codes and one-line messages."""
+    """Console-script entry point: maps fstcheck errors to exit codes and one-line messages. As
+    the program itself (``argv`` None: the arguments are the process's) it ends the process
+    without the interpreter's teardown where that loses nothing (:mod:`fstcheck.cli.fast_exit`);
+    called with ``argv`` (tests, scripts) it returns the exit code."""
+    rc = _run(argv)
+    if argv is None and can_exit_now():
+        exit_now(rc)
+    return rc
+
+
+def _run(argv: list[str] | None) -> int:
+    """The command of ``argv`` (None: ``sys.argv``); its exit code (module docstring)."""
     _show_solver_notices()
     try:
         rc = app(args=argv, standalone_mode=False)
