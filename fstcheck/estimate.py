@@ -14,7 +14,8 @@ out-of-memory kill. Only the case values are used (no model is built, no solver 
   chooses it (the model's rule itself);
 * DOFs: two per FE node; rail nodes ``run.rail_elements_per_span`` per fastener spacing; slab
   nodes at the ends, the middle, the fasteners and the discrete isolators (:func:`nodes_per_cell`);
-  deck nodes as many as slab nodes (viaduct); conditions that
+  on a viaduct also the span ends inside slabs and the girder nodes (the slab nodes above, <= 1
+  m apart), counted over the spans; conditions that
   :func:`fstcheck.pipeline.resolve_model` gives to the spatial model: its track, five DOFs per
   node and cost (:mod:`fstcheck.solve.spatial.work`), from the same node count;
 * wall time: steps x (A + C x DOFs), A and C calibrated on the machine below;
@@ -30,8 +31,8 @@ Calibration (16 Dec 2026, this machine: Intel Xeon, 2 cores shared with other wo
 4; solver wall time ``solver.wall_time_s`` of 6 runs: seed 002 4.8 m slab at 80/400 m, seed 004
 monolithic at 60/600 m, seed 000 viaduct 60 m, seed 001 80 m): per step A = 4 us, per DOF and
 step C = 0.95e-8 s (monolithic), 1.9e-8 s (floating slab), 1.1e-7 s (slab on a viaduct, wider
-band). The estimate came within -12 % .. +21 % of the measured solver time of those runs; the
-DOFs are exact on ground and 3 % low on the viaduct. On another machine the bound moves with it.
+band). The estimate came within -12 % .. +21 % of the measured solver time of those runs (with the
+viaduct's DOFs then 3 % low; they are now counted exactly). On another machine the bound moves with it.
 """
 from __future__ import annotations
 
@@ -42,7 +43,8 @@ from typing import Sequence
 from fstcheck.case.geometry import fastener_offsets, isolator_offsets
 from fstcheck.errors import CaseError
 from fstcheck.model import use_moving_window
-from fstcheck.solve.spatial.work import spatial_track_extent, spatial_work
+from fstcheck.solve.spatial.work import (spatial_track_extent, spatial_work,
+                                          viaduct_slab_and_girder_nodes)
 
 __all__ = ["WorkEstimate", "estimate_condition", "estimate_case", "check_work_size",
            "MAX_WALL_TIME_S", "MAX_MEMORY_BYTES", "default_time_step", "format_duration",
@@ -157,30 +159,48 @@ def _cell(case) -> float:
     return s if case.track.type == "monolithic" else case.track.slab.length + case.track.slab.gap
 
 
+def _slab_points(case) -> list[float]:
+    """Positions (m from the slab start) where the slab mesh has nodes before subdivision: the
+    ends, the middle, the fasteners and the discrete isolators (fstcheck.track.assemble._add_slabs),
+    placed by :mod:`fstcheck.case.geometry` (the case format's round-half-up rule)."""
+    track = case.track
+    length = track.slab.length
+    points = {0.0, length, length / 2, *fastener_offsets(length, track.fastener.spacing)}
+    sup = track.support
+    if sup.kind == "discrete":
+        points.update(isolator_offsets(length, sup.spacing, sup.end_offset))
+    return sorted({round(x, 6) for x in points})
+
+
 def nodes_per_cell(case) -> tuple[int, int]:
     """(rail nodes, slab nodes) per cell of the FE mesh of both models (the placement of
     fstcheck.track.assemble._place and the meshes of ``_add_rail`` and ``_add_slabs``). Rail:
     nodes at the cell ends and the fasteners, ``n_e`` = ``run.rail_elements_per_span`` elements
     per full fastener spacing (at least one per interval); the node at the cell's start counts
-    in the cell. Slab: nodes at the ends, the middle, the fasteners and the discrete isolators,
-    intervals longer than a fastener spacing subdivided. Fasteners and isolators placed by
-    :mod:`fstcheck.case.geometry` (the case format's rule)."""
+    in the cell. Slab: :func:`_slab_points`, intervals longer than a fastener spacing
+    subdivided (on a viaduct also the span ends inside a slab, not counted here)."""
     track = case.track
     s = track.fastener.spacing
     n_e = max(int(case.run.rail_elements_per_span or 2), 1)
     if track.type == "monolithic":
         return 2 * max(round(n_e / 2), 1), 0
-    length = track.slab.length
-    gap = track.slab.gap
+    length, gap = track.slab.length, track.slab.gap
     rail_x = sorted({0.0, length + gap, *(gap / 2 + x for x in fastener_offsets(length, s))})
     rail = sum(max(round(n_e * (b - a) / s), 1) for a, b in zip(rail_x[:-1], rail_x[1:]))
-    points = {0.0, length, length / 2, *fastener_offsets(length, s)}
-    sup = track.support
-    if sup.kind == "discrete":
-        points.update(isolator_offsets(length, sup.spacing, sup.end_offset))
-    xs = sorted({round(x, 6) for x in points})
+    xs = _slab_points(case)
     nodes = 1 + sum(max(math.ceil((b - a) / s - 1e-9), 1) for a, b in zip(xs[:-1], xs[1:]))
     return int(rail), int(nodes)
+
+
+def _slab_and_girder_nodes(case, cells: int) -> int:
+    """Nodes of the slabs and, on a viaduct, of the girder spans of a track of ``cells`` cells
+    (the same mesh in both models): :func:`nodes_per_cell` per cell on the ground, counted over
+    the spans by :func:`fstcheck.solve.spatial.work.viaduct_slab_and_girder_nodes` on a viaduct."""
+    if _bed(case) != "viaduct" or case.track.slab is None:
+        return cells * nodes_per_cell(case)[1]
+    return sum(viaduct_slab_and_girder_nodes(cells, _cell(case), case.track.slab.gap,
+                                             _slab_points(case), case.track.fastener.spacing,
+                                             case.foundation.span))
 
 
 def _margin(case) -> float:
@@ -217,10 +237,9 @@ def estimate_condition(case, condition) -> WorkEstimate:
     n_lead = round(run.lead_in / (speed * dt))
     n_eval = round(run.distance / (speed * dt))
     length, window = _track(case, _train_length(case.vehicle) + run.lead_in + run.distance)
-    rail, slab = nodes_per_cell(case)
-    cells = length / _cell(case)
+    cells = int(round(length / _cell(case)))
     bed = _bed(case)
-    nodes = cells * (rail + slab * (2 if bed == "viaduct" else 1)) + 1
+    nodes = cells * nodes_per_cell(case)[0] + 1 + _slab_and_girder_nodes(case, cells)
     cars = int(getattr(case.vehicle, "cars", 1) or 1)
     dofs = int(2 * nodes + 10 * cars)
     steps = n_lead + n_eval
@@ -265,16 +284,17 @@ def estimate_case(case) -> list[WorkEstimate]:
 
 def _spatial_estimate(case, condition) -> WorkEstimate:
     """The vertical estimate's steps and memory with the spatial model's track, DOFs and cost
-    (:func:`fstcheck.solve.spatial.work.spatial_work`); the vertical estimate on a viaduct,
-    which the spatial track does not model (the run then stops with that key's message)."""
+    (:mod:`fstcheck.solve.spatial.work`); on a viaduct the slab and girder nodes counted over
+    the spans (no moving window there)."""
     est = estimate_condition(case, condition)
-    if _bed(case) == "viaduct":
-        return est
     cell = _cell(case)
-    car = _train_length(case.vehicle)
-    length, window = spatial_track_extent(_margin(case), car, case.run.lead_in, case.run.distance,
-                                          cell, getattr(case.run, "moving_window", None), False)
-    work = spatial_work(length, window, cell, *nodes_per_cell(case), est.steps)
+    viaduct = _bed(case) == "viaduct"
+    length, window = spatial_track_extent(_margin(case), _train_length(case.vehicle),
+                                          case.run.lead_in, case.run.distance, cell,
+                                          getattr(case.run, "moving_window", None), viaduct)
+    cells = int(round(length / cell))
+    work = spatial_work(length, window, cell, nodes_per_cell(case)[0],
+                        _slab_and_girder_nodes(case, cells), est.steps)
     return replace(est, track_length_m=work.track_length_m, dofs=work.dofs,
                    moving_window=work.moving_window, wall_time_s=work.wall_time_s)
 
