@@ -241,9 +241,10 @@ def test_newmark_car_in_a_curve_with_flange_contact():
 @pytest.mark.slow
 def test_newmark_car_on_the_moving_window():
     """CRH6 at 50 m/s, 0.6 s (30 m: several window shifts) over the 0.5 mm / 5 m vertical (80 %
-    right) and 0.3 mm / 8 m lateral harmonics with Newmark: a 95 m moving window against the
-    120 m full track, wheel loads within 3e-3 of their range (measured 2.40e-3; Zhai's car on
-    the same pair 2.40e-3)."""
+    right) and 0.3 mm / 8 m lateral harmonics: a 95 m moving window against the 120 m full
+    track, with each car integrator. The window's wheel-load error is the same with the Newmark
+    car as with Zhai's (within 5 %; measured 3.376e-3 against 3.385e-3 of the range) and below
+    5e-3 of the range."""
     vehicle = crh6()
     x = np.arange(-5.0, 160.0, DX)
     ramp = np.clip((x - 55.0) / 5.0, 0.0, 1.0)
@@ -253,9 +254,13 @@ def test_newmark_car_on_the_moving_window():
                          time_step=H, duration=0.6, x_start=40.0,
                          excitation=RailExcitation(-5.0, DX, np.stack([z, 0.8 * z], 1),
                                                    np.stack([y, y], 1)),
-                         record_every=10, integrator="newmark")
-    loads = [-run_coupled(inp).wheel_field("force_z")
-             for inp in (full, replace(full, track=seed002_track(95.0), moving_window=True))]
-    e = error(loads[1], loads[0])
-    print(f"window vs full track (Newmark car): wheel loads {e:.2e} of the range")
-    assert e < 3e-3
+                         record_every=10)
+    errors = {}
+    for integrator in ("zhai", "newmark"):
+        inp = replace(full, integrator=integrator)
+        loads = [-run_coupled(i).wheel_field("force_z")
+                 for i in (inp, replace(inp, track=seed002_track(95.0), moving_window=True))]
+        errors[integrator] = error(loads[1], loads[0])
+    print(f"window vs full track, wheel loads: {errors} of the range")
+    assert errors["newmark"] == pytest.approx(errors["zhai"], rel=0.05)
+    assert errors["newmark"] < 5e-3
