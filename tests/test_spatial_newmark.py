@@ -3,17 +3,19 @@
 runs, time-step convergence of both schemes."""
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 
 import numpy as np
 import pytest
-
 import scipy.linalg as sla
 
 from fstcheck.solve.spatial.coupled import run_coupled
 from fstcheck.solve.spatial.coupled_types import CoupledInputs, RailExcitation
 from fstcheck.solve.spatial.rigid_track import system_from_vehicle
+from fstcheck.track.curve import CurveLayout
 from fstcheck.vehicle.spatial import dof, wheelset_dofs
+from fstcheck.vocab import G as G_ACCEL
 from tests.test_spatial_coupled import crh6, flat_excitation, s1002_layer, seed002_track
 
 H = 1e-4
@@ -199,3 +201,66 @@ def test_emergency_springs_engaged_in_the_bounce_keep_newmarks_relation_and_zhai
     assert relation < 2e-10
     assert paths["newmark", 1e-3] < 0.03
     assert paths["newmark", 2.5e-4] < 3e-3
+
+
+@pytest.mark.slow
+def test_newmark_car_in_a_curve_with_flange_contact():
+    """CRH6 entering R 1000 m with 100 mm cant (20 m transition) at the speed of 0.5 m/s^2
+    unbalanced lateral acceleration (34 m/s), flat rails, 0.3 s: flange contact and steps at
+    the tread/flange friction switch (set-valued there, so the largest differences sit at those
+    steps), the curve's per-step loads and suspension offsets in both schemes. Against Zhai at
+    h/4 Newmark's errors in P, Q/P, H and the car-body accelerations at h = 1e-4 s are below
+    1.5 times Zhai's (measured 0.98 - 1.05 times; 6.0e-2, 7.0e-2, 4.7e-2 of the range for the
+    wheel forces, at the switch steps), and the car-body accelerations of the two agree within
+    2e-4 of their range (measured 2.0e-5, 2.3e-5)."""
+    radius, cant = 1000.0, 0.1
+    layout = CurveLayout(tangent_in=0.0, transition_in=20.0, circular=500.0, transition_out=0.0,
+                         radius=radius, cant=cant)
+    phi = float(layout.cant_angle(100.0))
+    speed = math.sqrt(radius * (0.5 + G_ACCEL * math.sin(phi)) / math.cos(phi))
+    vehicle = crh6()
+    duration = 0.3
+    base = CoupledInputs(track=seed002_track(50.0 + speed * duration),
+                         vehicle=system_from_vehicle(vehicle),
+                         layer=s1002_layer(vehicle.params.wheel_radius), speed=speed,
+                         time_step=H, duration=duration, x_start=15.0,
+                         excitation=flat_excitation(-5.0, 60.0 + speed * duration), curve=layout)
+    runs = {(k, h): indicators(run_coupled(replace(base, integrator=k, time_step=h,
+                                                   record_every=int(round(1e-3 / h)))))
+            for k, h in (("zhai", H), ("newmark", H), ("zhai", H / 4))}
+    ref = runs["zhai", H / 4]
+    for name in ref:
+        e_z, e_n = error(runs["zhai", H][name], ref[name]), error(runs["newmark", H][name], ref[name])
+        between = error(runs["newmark", H][name], runs["zhai", H][name])
+        print(f"{name}: Zhai {e_z:.2e}, Newmark {e_n:.2e}, Newmark-Zhai {between:.2e}")
+        assert e_n < 1.5 * e_z
+        if name.startswith("body"):
+            assert between < 2e-4
+
+
+@pytest.mark.slow
+def test_newmark_car_on_the_moving_window():
+    """CRH6 at 50 m/s, 0.6 s (30 m: several window shifts) over the 0.5 mm / 5 m vertical (80 %
+    right) and 0.3 mm / 8 m lateral harmonics: a 95 m moving window against the 120 m full
+    track, with each car integrator. The window's wheel-load error is the same with the Newmark
+    car as with Zhai's (within 5 %; measured 3.376e-3 against 3.385e-3 of the range) and below
+    5e-3 of the range."""
+    vehicle = crh6()
+    x = np.arange(-5.0, 160.0, DX)
+    ramp = np.clip((x - 55.0) / 5.0, 0.0, 1.0)
+    z, y = ramp * 5e-4 * np.sin(2 * np.pi * x / 5.0), ramp * 3e-4 * np.sin(2 * np.pi * x / 8.0)
+    full = CoupledInputs(track=seed002_track(120.0), vehicle=system_from_vehicle(vehicle),
+                         layer=s1002_layer(vehicle.params.wheel_radius), speed=50.0,
+                         time_step=H, duration=0.6, x_start=40.0,
+                         excitation=RailExcitation(-5.0, DX, np.stack([z, 0.8 * z], 1),
+                                                   np.stack([y, y], 1)),
+                         record_every=10)
+    errors = {}
+    for integrator in ("zhai", "newmark"):
+        inp = replace(full, integrator=integrator)
+        loads = [-run_coupled(i).wheel_field("force_z")
+                 for i in (inp, replace(inp, track=seed002_track(95.0), moving_window=True))]
+        errors[integrator] = error(loads[1], loads[0])
+    print(f"window vs full track, wheel loads: {errors} of the range")
+    assert errors["newmark"] == pytest.approx(errors["zhai"], rel=0.05)
+    assert errors["newmark"] < 5e-3
