@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from fstcheck.assess.limits import LimitContext, Profile
+from fstcheck.assess.signal_tools import all_finite
 from fstcheck.errors import ComputationError
 from fstcheck.results import Channel, ChannelKey, Histories
 
@@ -82,7 +83,7 @@ class ConditionChannels:
         if isinstance(channel, Selected):
             channel = channel.channel
         data = np.asarray(channel.data, dtype=float)
-        if not np.all(np.isfinite(data)):
+        if not all_finite(data):
             raise ComputationError(f"non-finite {self.indicator}: channel '{channel.name}' holds "
                                    "NaN/inf; reduce run.time_step")
         return data

@@ -69,7 +69,7 @@ def _max_displacement(r: AssessmentRun, quantity: str, direction: str = "vertica
 
     def gov(d: dict[ChannelKey, np.ndarray]) -> tuple[ChannelKey, float, float]:
         lateral = direction != "vertical"
-        return governing({k: (float(np.max(np.abs(z) if lateral else z)) * 1000.0,) * 2
+        return governing({k: ((metrics.abs_max(z) if lateral else float(np.max(z))) * 1000.0,) * 2
                            for k, z in d.items()})
 
     p, value, peak = gov(pts)
@@ -87,7 +87,7 @@ def _rms_acceleration(r: AssessmentRun, quantity: str, only: tuple[str, ...] | N
     pts = (r.points(quantity, direction, only) if only else {}) or r.points(quantity, direction)
     if not pts:
         return r.absent(direction, f"{quantity}_<point>")
-    vals = {k: (float(metrics.rms(a)) / G, float(np.max(np.abs(a))) / G) for k, a in pts.items()}
+    vals = {k: (float(metrics.rms(a)) / G, metrics.abs_max(a) / G) for k, a in pts.items()}
     p, value, peak = governing(vals)
     return Measured(value, peak, where_text(p), "RMS over the evaluation window")
 

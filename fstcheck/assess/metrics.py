@@ -13,7 +13,7 @@ from __future__ import annotations
 from fstcheck.assess.ride import (AVERAGE_MAX_ACCELERATION_C, G, ComfortIndex, average_max_acceleration,
                                   average_max_acceleration_limit, car_body_acceleration, comfort_grade,
                                   comfort_index)
-from fstcheck.assess.signal_tools import (Statistic, bandpass, lowpass, rms, sliding_spatial_mean,
+from fstcheck.assess.signal_tools import (Statistic, abs_max, bandpass, lowpass, rms, sliding_spatial_mean,
                                           spatial_grid_statistic, spatial_windows)
 from fstcheck.assess.sperling import (SPERLING_BAND_HZ, SPERLING_GRADES, SperlingSegments, sperling,
                                       sperling_frequency_correction, sperling_from_lines, sperling_grade,
@@ -29,7 +29,7 @@ from fstcheck.assess.wheel_rail import (derailment_coefficient, wheel_load_reduc
 
 __all__ = [
     # signal tools
-    "Statistic", "rms", "lowpass", "bandpass", "spatial_windows", "spatial_grid_statistic",
+    "Statistic", "rms", "abs_max", "lowpass", "bandpass", "spatial_windows", "spatial_grid_statistic",
     "sliding_spatial_mean",
     # wheel-rail
     "wheel_rail_vertical_force", "wheel_load_reduction_rate", "derailment_coefficient",

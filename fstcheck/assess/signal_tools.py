@@ -9,8 +9,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Statistic", "rms", "lowpass", "bandpass", "butterworth_gain_squared",
-           "spatial_windows", "spatial_grid_statistic", "sliding_spatial_mean"]
+__all__ = ["Statistic", "rms", "abs_max", "all_finite", "lowpass", "bandpass",
+           "butterworth_gain_squared", "spatial_windows", "spatial_grid_statistic",
+           "sliding_spatial_mean", "BLOCK_SAMPLES"]
+
+#: Samples per block of the blockwise statistics (:func:`rms`, :func:`abs_max`): a temporary of
+#: 2 MiB at most, whatever the record's length (a 40 km run records 9e6 samples per fixed point).
+BLOCK_SAMPLES = 1 << 18
 
 
 @dataclass(frozen=True)
@@ -34,11 +39,46 @@ class Statistic:
     filtered_peak: float | None = None
 
 
+def _blocks(x: np.ndarray):
+    """Consecutive blocks of :data:`BLOCK_SAMPLES` along the last axis (views)."""
+    n = x.shape[-1]
+    for i in range(0, n, BLOCK_SAMPLES):
+        yield x[..., i:i + BLOCK_SAMPLES]
+
+
 def rms(x, axis: int = -1) -> np.ndarray | float:
-    """Root mean square sqrt(mean(x^2)) along ``axis`` (same unit as ``x``)."""
-    x = np.asarray(x, dtype=float)
-    out = np.sqrt(np.mean(x * x, axis=axis))
+    """Root mean square sqrt(mean(x^2)) along ``axis`` (same unit as ``x``).
+
+    The sum of squares is taken block by block (:data:`BLOCK_SAMPLES`), so a long record needs
+    no full-length squared copy; it equals numpy's ``mean(x * x)`` to round-off (1e-15 relative,
+    the summation order differs)."""
+    x = np.moveaxis(np.asarray(x, dtype=float), axis, -1)
+    n = x.shape[-1]
+    if n == 0:
+        raise ValueError("RMS of an empty record")
+    total = np.zeros(x.shape[:-1])
+    for b in _blocks(x):
+        total += np.einsum("...i,...i->...", b, b)
+    out = np.sqrt(total / n)
     return float(out) if np.ndim(out) == 0 else out
+
+
+def abs_max(x) -> float:
+    """max |x| over all samples (same unit as ``x``), block by block (no full-length |x| copy);
+    exactly ``np.max(np.abs(x))``."""
+    x = np.asarray(x, dtype=float)
+    if x.size == 0:
+        raise ValueError("maximum of an empty record")
+    flat = x.reshape(-1)
+    return max(float(np.max(np.abs(b))) for b in _blocks(flat))
+
+
+def all_finite(x) -> bool:
+    """True when no sample of ``x`` is NaN or infinite. The minimum and the maximum are NaN if
+    any sample is NaN, -inf / +inf if any is infinite: two passes over the samples without the
+    full-length mask of ``np.isfinite``."""
+    x = np.asarray(x, dtype=float)
+    return x.size == 0 or bool(np.isfinite(np.min(x)) and np.isfinite(np.max(x)))
 
 
 def _index(flat_index: int, shape: tuple[int, ...]) -> int | tuple[int, ...]:
@@ -111,13 +151,23 @@ def _zero_phase(x: np.ndarray, fs: float, gain2, anchor_hz: float) -> np.ndarray
     m = int(min(n, max(3, round(fs / anchor_hz))))
     a0 = _endpoint_fit(x[..., :m])
     a1 = _endpoint_fit(x[..., ::-1][..., :m])
-    line = a0 + (a1 - a0) * (np.arange(n) / (n - 1))
+    ramp = np.arange(n) / (n - 1)
     import scipy.fft as sfft  # here, not at import: a cache-served run never filters (0.2 s)
 
-    freqs = sfft.rfftfreq(n, d=1.0 / fs)
-    h2 = gain2(freqs)
-    y = sfft.irfft(sfft.rfft(x - line, axis=-1) * h2, n=n, axis=-1)
-    return y + h2[0] * line
+    h2 = gain2(sfft.rfftfreq(n, d=1.0 / fs))
+    out = np.empty(x.shape)
+    line = np.empty(n)
+    for row in np.ndindex(x.shape[:-1]):  # one row at a time: temporaries of one row's length
+        np.multiply(ramp, a1[row] - a0[row], out=line)
+        line += a0[row]
+        y = out[row]
+        np.subtract(x[row], line, out=y)
+        spectrum = sfft.rfft(y)
+        spectrum *= h2
+        y[...] = sfft.irfft(spectrum, n=n)
+        line *= h2[0]
+        y += line
+    return out
 
 
 def lowpass(signal, fs: float, cutoff_hz: float = 20.0, order: int = 4) -> np.ndarray:

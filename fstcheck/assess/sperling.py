@@ -96,6 +96,8 @@ def sperling_from_lines(amplitudes, frequencies, direction: str = "vertical",
 
 #: Length of the analysis windows of GB/T 5599-2019 Appendix E (s).
 SPERLING_WINDOW_S = 5.0
+#: Segments transformed together (the temporaries hold this many segments, not the record).
+SEGMENTS_PER_BLOCK = 16
 
 
 @dataclass(frozen=True)
@@ -161,13 +163,16 @@ def sperling_segments(acceleration, fs: float, direction: str = "vertical", meth
     if nseg < 4:
         raise ValueError("record too short for a Sperling analysis")
     starts = np.arange(0, n - nseg + 1, hop)
-    segs = np.lib.stride_tricks.sliding_window_view(x, nseg)[starts]
-    segs = segs - segs.mean(axis=-1, keepdims=True)
+    windows = np.lib.stride_tricks.sliding_window_view(x, nseg)
     w = np.hanning(nseg + 1)[:-1] if win_name == "hann" else np.ones(nseg)  # periodic Hann
-    spec = sfft.rfft(segs * w, axis=-1)
-    amp = 2.0 * np.abs(spec) / (nseg * np.mean(w))
     freqs = sfft.rfftfreq(nseg, d=1.0 / fs)
-    values = np.atleast_1d(sperling_from_lines(amp, freqs, direction))
+    values = np.empty(len(starts))
+    for g in range(0, len(starts), SEGMENTS_PER_BLOCK):  # a few segments at a time: no copy of the record
+        segs = windows[starts[g:g + SEGMENTS_PER_BLOCK]]
+        segs = segs - segs.mean(axis=-1, keepdims=True)
+        spec = sfft.rfft(segs * w, axis=-1)
+        amp = 2.0 * np.abs(spec) / (nseg * np.mean(w))
+        values[g:g + SEGMENTS_PER_BLOCK] = sperling_from_lines(amp, freqs, direction)
     return SperlingSegments(values=values, starts_s=starts / fs, fft_length=int(nseg),
                             frequency_resolution_hz=fs / nseg, window=win_name, overlap=overlap,
                             method=method, direction=direction)

@@ -81,6 +81,10 @@ def weighting_db(f, name: str) -> np.ndarray:
         return 20.0 * np.log10(np.abs(weighting_response(f, name)))
 
 
+#: Frequency lines of the weighting response evaluated at once in :func:`apply_weighting`.
+LINES_PER_BLOCK = 1 << 16
+
+
 def apply_weighting(acceleration, fs: float, name: str) -> np.ndarray:
     """Frequency-weighted acceleration (m/s^2) of ``acceleration`` (m/s^2, along the last axis).
 
@@ -97,9 +101,12 @@ def apply_weighting(acceleration, fs: float, name: str) -> np.ndarray:
     nfft = sfft.next_fast_len(n + pad, real=True)
     spec = sfft.rfft(x, n=nfft, axis=-1)
     freqs = sfft.rfftfreq(nfft, d=1.0 / fs)
-    h = weighting_response(freqs, name)
-    if nfft % 2 == 0:
-        # The Nyquist line of a real signal must stay real: use the real part of H there.
-        h[-1] = h[-1].real
-    y = sfft.irfft(spec * h, n=nfft, axis=-1)
-    return y[..., :n]
+    for i in range(0, freqs.size, LINES_PER_BLOCK):  # H block by block: its temporaries stay small
+        h = weighting_response(freqs[i:i + LINES_PER_BLOCK], name)
+        if nfft % 2 == 0 and i + LINES_PER_BLOCK >= freqs.size:
+            # The Nyquist line of a real signal must stay real: use the real part of H there.
+            h[-1] = h[-1].real
+        spec[..., i:i + LINES_PER_BLOCK] *= h
+    y = sfft.irfft(spec, n=nfft, axis=-1)
+    del spec
+    return y[..., :n].copy()  # not a view: the zero-padded tail is freed

@@ -10,10 +10,27 @@ from fstcheck.solve.time.record_sink import RecordArrays
 from fstcheck.vehicle.vertical import VerticalVehicle
 
 
-def vehicle_channels(vehicle: VerticalVehicle, P: np.ndarray, qdd: np.ndarray, wheel_x: np.ndarray
+#: car-body floor points of every car: name, sign of the offset (times half the bogie spacing)
+FLOOR_POINTS = (("front", 1.0), ("mid", 0.0), ("rear", -1.0))
+
+
+def floor_outputs(vehicle: VerticalVehicle):
+    """The car-body floor accelerations (m/s^2) of every car, front / mid / rear, from the
+    vehicle's DOF accelerations: qdd (n_dofs, n) -> (3 cars, n) (the record keeps these rows
+    only, :class:`~fstcheck.solve.time.record_sink.RecordSink`)."""
+    lc = vehicle.half_bogie_spacing
+
+    def outputs(qdd: np.ndarray) -> np.ndarray:
+        return np.stack([vehicle.floor_acceleration(qdd, car, sign * lc)
+                         for car in range(vehicle.cars) for _, sign in FLOOR_POINTS])
+    return outputs
+
+
+def vehicle_channels(vehicle: VerticalVehicle, P: np.ndarray, floor: np.ndarray, wheel_x: np.ndarray
                      ) -> dict[str, Channel]:
     """Wheel forces (N), wheel positions ``wheel_x`` (m, (n_w, n)) and car-body floor
-    accelerations (m/s^2) front / mid / rear of every car."""
+    accelerations (m/s^2) front / mid / rear of every car (``floor``: the rows of
+    :func:`floor_outputs`)."""
     ch: dict[str, Channel] = {}
     for j in range(P.shape[0]):
         ch[f"wheel_force_{j + 1}"] = Channel(f"wheel_force_{j + 1}", "N", P[j],
@@ -21,12 +38,11 @@ def vehicle_channels(vehicle: VerticalVehicle, P: np.ndarray, qdd: np.ndarray, w
                                              key=ChannelKey("wheel_force", "vertical", wheel=j + 1))
         ch[f"wheel_position_{j + 1}"] = Channel(f"wheel_position_{j + 1}", "m", wheel_x[j],
                                                 key=ChannelKey("wheel_position", "longitudinal", wheel=j + 1))
-    lc = vehicle.half_bogie_spacing
     for car in range(vehicle.cars):
         sfx = "" if car == 0 else f"_car{car + 1}"
-        for name, off in (("front", lc), ("mid", 0.0), ("rear", -lc)):
+        for i, (name, _) in enumerate(FLOOR_POINTS):
             ch[f"car_body_acc_{name}{sfx}"] = Channel(
-                f"car_body_acc_{name}{sfx}", "m/s^2", vehicle.floor_acceleration(qdd, car, off),
+                f"car_body_acc_{name}{sfx}", "m/s^2", floor[car * len(FLOOR_POINTS) + i],
                 description=f"car-body floor vertical acceleration, {name}",
                 key=ChannelKey("car_body_acc", "vertical", point=name, car=car + 1))
     return ch

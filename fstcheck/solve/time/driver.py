@@ -17,7 +17,7 @@ import numpy as np
 from fstcheck.contact import ContactLaw
 from fstcheck.errors import ComputationError
 from fstcheck.results import Histories
-from fstcheck.solve.time.channels import histories_channels
+from fstcheck.solve.time.channels import floor_outputs, histories_channels
 from fstcheck.solve.time.excitation import Irregularity, as_irregularity
 from fstcheck.solve.time.initial import (StaticSolver, _load_vector, _rail_at, _wheel_vector, contact_params,
                                          initial_state, track_arrays, vehicle_arrays)
@@ -133,7 +133,7 @@ def simulate(vehicle: VerticalVehicle, track: TrackSystem, contact: ContactLaw, 
     chunk = max(1, int(round(CHUNK_S / dt)))
     buffer = _chunk_buffer(max(1, min(chunk, n_eval)), len(wx0), vehicle.n_dofs, len(kept), len(group_sizes))
     k = reduction_factor(n_eval, 2 * len(wx0) + vehicle.n_dofs + len(kept) + 2 * len(group_sizes) + 2, dt)
-    sink = RecordSink(buffer, n_eval, dt, k)
+    sink = RecordSink(buffer, n_eval, dt, k, floor_outputs(vehicle))
     w = new_work(track.n_dofs, len(wx0), vehicle.n_dofs, T.split[4].shape[0])
     run_steps = stepper(INTEGRATORS[integrator] == NEWMARK, T.cell_dofs > 0, T.split[0].shape[1])
     if cache_is_cold(run_steps):

@@ -20,9 +20,14 @@ A reduced run's histories therefore hold two sample rates: ``time`` and the movi
 1/(k dt), the fixed-point channels at 1/dt (``meta["record_reduction"]`` says k and which).
 The budget and the rate are in :mod:`fstcheck.estimate` (the size of the work), which uses the
 same rule for its memory estimate.
+
+Of the vehicle's DOF accelerations only what the channels use is kept (``vehicle_outputs``: the
+car-body floor accelerations, 3 rows per car instead of 10 DOFs), computed from the (block-mean)
+DOF accelerations of each chunk: the same operations on the same numbers as on the whole record.
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -32,9 +37,10 @@ from fstcheck.solve.time.structs import Records
 
 @dataclass
 class RecordArrays:
-    """Channel-major records of a run: ``wheel_force`` (n_w, m), ``vehicle_acc`` (n_v, m),
-    ``slab_under_wheel`` (m,), ``group_max`` and ``group_dynamic_max`` (n_g, m) at 1/(k dt);
-    ``sensors`` (n_kept, n_eval) at 1/dt; ``time`` (m,) s from the start of the evaluation."""
+    """Channel-major records of a run: ``wheel_force`` (n_w, m), ``vehicle_acc`` (n_o, m: the
+    sink's ``vehicle_outputs`` of the DOF accelerations), ``slab_under_wheel`` (m,), ``group_max``
+    and ``group_dynamic_max`` (n_g, m) at 1/(k dt); ``sensors`` (n_kept, n_eval) at 1/dt; ``time``
+    (m,) s from the start of the evaluation."""
 
     wheel_force: np.ndarray
     vehicle_acc: np.ndarray
@@ -49,14 +55,18 @@ class RecordArrays:
 class RecordSink:
     """Takes the rows of the chunk buffer after every kernel call (:meth:`add`) and builds the
     :class:`RecordArrays` of the run (:meth:`finish`). ``buffer``: the kernel's chunk
-    :class:`~fstcheck.solve.time.structs.Records` (time-major rows); dt s."""
+    :class:`~fstcheck.solve.time.structs.Records` (time-major rows); dt s; ``vehicle_outputs``
+    maps DOF accelerations (n_v, j) to the rows kept (n_o, j), default all DOFs."""
 
-    def __init__(self, buffer: Records, n_eval: int, dt: float, k: int):
+    def __init__(self, buffer: Records, n_eval: int, dt: float, k: int,
+                 vehicle_outputs: Callable[[np.ndarray], np.ndarray] | None = None):
         self.buffer, self.n_eval, self.dt, self.k = buffer, n_eval, dt, k
         n_out = -(-n_eval // k)
         nw, nv, ng = buffer.wheel_force.shape[1], buffer.vehicle_acc.shape[1], buffer.group_max.shape[1]
+        self._outputs = vehicle_outputs or (lambda qdd: qdd)
+        self._n_outputs = self._outputs(np.zeros((nv, 1))).shape[0]
         self._mean_cols = nw + nv + 1
-        self._mean = np.zeros((self._mean_cols, n_out))
+        self._mean = np.zeros((nw + self._n_outputs + 1, n_out))
         self._max = np.zeros((2 * ng, n_out))
         self._sensors = np.zeros((buffer.sensors.shape[1], n_eval))
         self._carry = np.zeros((0, self._mean_cols + 2 * ng))
@@ -87,19 +97,29 @@ class RecordSink:
         nb = rows.shape[0] // k
         j0 = self._out
         if k == 1:
-            self._mean[:, j0:j0 + nb] = rows[:, :nm].T
+            self._store_means(rows[:, :nm].T, j0)
             self._max[:, j0:j0 + nb] = rows[:, nm:].T
         elif nb:
             blocks = rows[:nb * k].reshape(nb, k, rows.shape[1])
-            self._mean[:, j0:j0 + nb] = blocks[:, :, :nm].mean(axis=1).T
+            self._store_means(blocks[:, :, :nm].mean(axis=1).T, j0)
             self._max[:, j0:j0 + nb] = blocks[:, :, nm:].max(axis=1).T
         self._out = j0 + nb
         self._carry = rows[nb * k:]
         if final and self._carry.shape[0]:
-            self._mean[:, self._out] = self._carry[:, :nm].mean(axis=0)
+            self._store_means(self._carry[:, :nm].mean(axis=0)[:, None], self._out)
             self._max[:, self._out] = self._carry[:, nm:].max(axis=0)
             self._out += 1
             self._carry = self._carry[:0]
+
+    def _store_means(self, means: np.ndarray, j0: int) -> None:
+        """Columns j0.. of the averaged channels from ``means`` (wheel forces, vehicle DOF
+        accelerations, slab under the wheel; (columns, samples)): the vehicle rows as
+        ``vehicle_outputs`` of them."""
+        nw, nv, j1 = self.buffer.wheel_force.shape[1], self.buffer.vehicle_acc.shape[1], j0 + means.shape[1]
+        no = self._n_outputs
+        self._mean[:nw, j0:j1] = means[:nw]
+        self._mean[nw:nw + no, j0:j1] = self._outputs(means[nw:nw + nv])
+        self._mean[nw + no, j0:j1] = means[nw + nv]
 
     def finish(self) -> RecordArrays:
         """The run's records (a last partial block of the reduced channels is averaged over the
@@ -108,7 +128,7 @@ class RecordSink:
             self._reduce(self._carry, final=True)
         if self._rows != self.n_eval:
             raise RuntimeError(f"record holds {self._rows} of {self.n_eval} steps")
-        nw, nv = self.buffer.wheel_force.shape[1], self.buffer.vehicle_acc.shape[1]
+        nw, nv = self.buffer.wheel_force.shape[1], self._n_outputs
         ng = self.buffer.group_max.shape[1]
         k, dt = self.k, self.dt
         time = dt * (np.arange(self._out) * k + 1) if k == 1 else dt * (np.arange(self._out) * k + 1 + (k - 1) / 2)
