@@ -5,8 +5,9 @@ References (each the full-length numpy form the code replaced, on the same sampl
 
 * RMS = sqrt(mean(x^2)): blockwise sum of squares, equal to 1e-12 relative (round-off of a
   different summation order; measured <= 6.1e-16); max |x| and the finiteness check: exact;
-* the zero-phase filters row by row against the same filter on the whole 2-D array: exact (the
-  same FFT of each row);
+* the zero-phase filters row by row against the same filter on the whole 2-D array, and one row
+  filtered on its own (the wheel-force indicators take one wheel at a time): exact (the same FFT
+  of each row);
 * the record sink's car-body floor rows (a + offset b of the car body's bounce and pitch
   accelerations, the block means first when reduced) against the same operations on the whole
   record: exact;
@@ -102,6 +103,9 @@ def test_row_by_row_filters_equal_the_whole_array_filter():
     bp = lambda f: st.butterworth_gain_squared(f, fs, 4, (0.4, 40.0))  # noqa: E731
     np.testing.assert_array_equal(st.lowpass(x, fs, 20.0), _zero_phase_full_length(x, fs, lp, 20.0))
     np.testing.assert_array_equal(st.bandpass(x[0, 1], fs), _zero_phase_full_length(x[0, 1], fs, bp, 40.0))
+    whole = st.lowpass(x, fs, 20.0)
+    for row in np.ndindex(x.shape[:-1]):  # one row on its own: the same numbers (per-wheel indicators)
+        np.testing.assert_array_equal(st.lowpass(x[row], fs, 20.0), whole[row])
 
 
 def _synthetic_records(n: int, n_v: int = 10, seed: int = 2) -> Records:

@@ -7,6 +7,7 @@ statistics are those of the profile's ``[methods]`` (:mod:`fstcheck.assess.metri
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,19 +27,22 @@ def measure_wheel_rail_vertical_force(r: AssessmentRun) -> Measured:
     chans = r.wheel_forces("vertical")
     if not chans:
         return missing_channel("wheel_force_<j>")
-    forces = np.stack([r.data(c) for c in chans])
-    st = metrics.wheel_rail_vertical_force(forces, r.fs, r.m.filter_cutoff_hz)
-    wheel, sample = row_sample(st.index)
+    # one wheel at a time (a long record's low-passed forces are not all held at once); the
+    # largest governs, the first of equal ones, as on the stacked (wheel, sample) array
+    stats = [metrics.wheel_rail_vertical_force(r.data(c), r.fs, r.m.filter_cutoff_hz) for c in chans]
+    wheel = int(np.argmax([st.value for st in stats]))
+    st = stats[wheel]
     peak = st.peak if st.filtered_peak is None else st.filtered_peak
-    return Measured(st.value / 1000.0, peak / 1000.0, r.wheel_where(chans[wheel].key, sample),
+    return Measured(st.value / 1000.0, peak / 1000.0, r.wheel_where(chans[wheel].key, int(st.index)),
                     st.statistic)
 
 
 @dataclass(frozen=True)
 class _Rates:
-    """ΔP/P̄ histories, one row per wheel (static form) or per wheelset (axle-pair form)."""
+    """ΔP/P̄ histories, one row per wheel (static form) or per wheelset (axle-pair form), each
+    computed when asked for (:meth:`row`: a long record's rows are not all held at once)."""
 
-    rate: np.ndarray
+    row: Callable[[int], np.ndarray]
     keys: list[ChannelKey]
     statistic: str
     note: str | None
@@ -81,17 +85,22 @@ def _reduction_rates(r: AssessmentRun) -> _Rates | None:
         right = [c for c in chans if c.key.side == "right"]
         if [c.key.wheel for c in left] != [c.key.wheel for c in right]:
             raise ValueError("axle-pair ΔP/P̄ needs a left and a right wheel force per wheelset")
-        pair = np.stack([np.stack([r.data(c) for c in side]) for side in (left, right)])
-        rate = metrics.wheel_load_reduction_rate(metrics.lowpass(pair, r.fs, cut), None, "axle-pair")
-        return _Rates(rate, [c.key for c in left],
+
+        def pair_rate(j: int) -> np.ndarray:
+            pair = np.stack([r.data(left[j]), r.data(right[j])])[:, None]
+            return metrics.wheel_load_reduction_rate(metrics.lowpass(pair, r.fs, cut), None, "axle-pair")[0]
+        return _Rates(pair_rate, [c.key for c in left],
                       f"ΔP/P̄ = |P1 − P2|/(P1 + P2) of {cut:g} Hz low-passed wheel forces", None, True)
     note = None
     if r.m.wheel_load_reduction == "axle-pair":
         note = ("profile uses the axle-pair ΔP/P̄; the vertical model has one rail (left = right), "
                 "so the static-load form (P0 − P)/P0 is evaluated")
-    forces = metrics.lowpass(np.stack([r.data(c) for c in chans]), r.fs, cut)
-    rate = metrics.wheel_load_reduction_rate(forces, _static_loads(r, chans, one_rail), "static")
-    return _Rates(rate, [c.key for c in chans],
+    static = _static_loads(r, chans, one_rail)
+
+    def static_rate(j: int) -> np.ndarray:
+        force = metrics.lowpass(r.data(chans[j]), r.fs, cut)
+        return metrics.wheel_load_reduction_rate(force, static[j], "static")
+    return _Rates(static_rate, [c.key for c in chans],
                   f"ΔQ/Q0 = (Q0 − Q)/Q0 of {cut:g} Hz low-passed wheel forces", note, False)
 
 
@@ -99,20 +108,26 @@ def measure_wheel_load_reduction(r: AssessmentRun) -> Measured:
     rates = _reduction_rates(r)
     if rates is None:
         return missing_channel("wheel_force_<j>")
-    rate, base = rates.rate, rates.statistic
+    base = rates.statistic
+    per_row, samples, peaks = [], [], []
+    for j in range(len(rates.keys)):  # one row at a time
+        rate = rates.row(j)
+        peaks.append(np.max(rate))
+        if r.m.safety_statistic == "spatial-percentile":
+            per_row.append(metrics.spatial_grid_statistic(rate, r.fs, r.h.speed_m_s, r.m.grid_m,
+                                                          r.m.percentile, absolute=False).value)
+        else:
+            samples.append(int(np.argmax(rate)))
+            per_row.append(rate[samples[-1]])
+    k = int(np.argmax(per_row))  # the first of equal rows (NaN first), as on the stacked rows
+    value = float(per_row[k])
     if r.m.safety_statistic == "spatial-percentile":
-        per_row = [metrics.spatial_grid_statistic(row, r.fs, r.h.speed_m_s, r.m.grid_m,
-                                                  r.m.percentile, absolute=False).value
-                   for row in rate]
-        k = int(np.argmax(per_row))
-        value, where = per_row[k], rates.where(r, k)
+        where = rates.where(r, k)
         stat = f"{r.m.percentile:g}th percentile on a {r.m.grid_m:g} m grid of {base}"
     else:
-        row, sample = (int(i) for i in np.unravel_index(int(np.argmax(rate)), rate.shape))
-        value, stat = float(rate[row, sample]), f"max of {base}"
-        where = rates.where(r, row, sample)
+        stat, where = f"max of {base}", rates.where(r, k, samples[k])
     # Only unloading counts (static-load form, GB/T 5599-2019): a wheel never unloaded has rate 0.
-    return Measured(max(value, 0.0), max(float(np.max(rate)), 0.0), where, stat, rates.note)
+    return Measured(max(value, 0.0), max(float(np.max(peaks)), 0.0), where, stat, rates.note)
 
 
 def _lateral_pairs(r: AssessmentRun) -> tuple[list[Selected], list[Selected]] | None:
