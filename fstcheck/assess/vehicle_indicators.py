@@ -33,7 +33,8 @@ def measure_wheel_rail_vertical_force(r: AssessmentRun) -> Measured:
     wheel = int(np.argmax([st.value for st in stats]))
     st = stats[wheel]
     peak = st.peak if st.filtered_peak is None else st.filtered_peak
-    return Measured(st.value / 1000.0, peak / 1000.0, r.wheel_where(chans[wheel].key, int(st.index)),
+    sample = st.index if isinstance(st.index, int) else None  # 1-D input: the sample
+    return Measured(st.value / 1000.0, peak / 1000.0, r.wheel_where(chans[wheel].key, sample),
                     st.statistic)
 
 
