@@ -22,8 +22,9 @@ out-of-memory kill. Only the case values are used (no model is built, no solver 
   channel at the full rate x 8 B x :data:`RECORD_COPIES` (the channel arrays and the assessment's
   filtered and squared copies) while the record fits its budget; beyond it the moving channels
   at the reduced rate, the fixed points at the full rate but only while they are inside the
-  model (moving window: the window's length of travel), plus :data:`ASSESSMENT_COPIES`
-  full-length copies for the assessment; + :data:`BYTES_PER_DOF` for the matrices and their banded factor + the process
+  model (moving window: the window's length of travel), the cars' channels the record keeps
+  (:data:`KEPT_PER_CAR`), plus :data:`ASSESSMENT_ROWS` reduced-rate rows for the assessment;
+  + :data:`BYTES_PER_DOF` for the matrices and their banded factor + the process
   (:data:`PROCESS_BYTES`).
 
 Calibration (16 Dec 2026, this machine: Intel Xeon, 2 cores shared with other work, load about
@@ -69,13 +70,17 @@ MOVING_CHANNELS = {"monolithic": 3, "slab": 8, "viaduct": 10}
 POSITIONS_PER_CAR = 4
 #: full-rate record: channel arrays + the assessment's copies
 RECORD_COPIES = 2
-#: reduced record: full-length float64 arrays the assessment holds at once while it evaluates the
-#: fixed points (squared, absolute, finiteness mask); calibrated on the 40 km run of
-#: docs/performance.md (measured peak 993 MiB, estimate 915 MiB)
-ASSESSMENT_COPIES = 4
+#: reduced record: of a car's CHANNELS_PER_CAR the record keeps the 4 wheel forces and the 3
+#: car-body floor accelerations (fstcheck.solve.time.record_sink)
+KEPT_PER_CAR = 7
+#: reduced record: reduced-rate float64 rows beyond the channels at the peak (the assessment's
+#: filters and weighting, heap the allocator keeps); calibrated with PROCESS_BYTES on the 4, 10
+#: and 40 km runs of docs/performance.md (measured peaks 284, 362, 748 MiB; estimates 284, 361,
+#: 748 MiB)
+ASSESSMENT_ROWS = 18.5
 #: the process itself: interpreter, numpy, scipy, numba, pint, the compiled kernels (measured:
-#: 250-270 MiB peak of a short run)
-PROCESS_BYTES = 270 * 2 ** 20
+#: 212 MiB peak of a 40 m run, 235 MiB of the seed 002 4.8 m reference case)
+PROCESS_BYTES = 226 * 2 ** 20
 #: end margin (m) of the solver, and the moving window's rear/front margins
 DEFAULT_MARGIN_M = 20.0
 WINDOW_MARGINS = (3.0, 2.0)
@@ -242,7 +247,8 @@ def _record_bytes(case, bed: str, cars: int, n_eval: int, dt: float, window_m: f
     if k == 1:
         return RECORD_COPIES * 8.0 * (moving + fixed) * n_eval
     inside = n_eval if window_m is None else min(n_eval, window_m / (speed * dt))
-    return 8.0 * (moving * n_eval / k + fixed * inside + ASSESSMENT_COPIES * n_eval)
+    kept = moving - (CHANNELS_PER_CAR - KEPT_PER_CAR) * cars
+    return 8.0 * ((kept + ASSESSMENT_ROWS) * n_eval / k + fixed * inside)
 
 
 def estimate_case(case) -> list[WorkEstimate]:
