@@ -2,6 +2,8 @@
 static state, sensor rows and the element-force groups of the evaluation zone (SI units)."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -77,6 +79,14 @@ def _slab_row(track: SpatialTrackSystem, x: float, direction: str, key: str
                     key=key)
 
 
+def _girder_row(track: SpatialTrackSystem, x: float, direction: str, y: float, key: str
+                ) -> tuple[np.ndarray, np.ndarray]:
+    try:
+        return track.girder_point_row(x, direction, y)
+    except ValueError as err:
+        raise CaseError(str(err), key=key) from None
+
+
 def _virtual(track: SpatialTrackSystem, x: float, window: bool) -> tuple[float, int]:
     """(window x, DOF offset) of model x on a moving window: a point beyond the window's second
     cell is represented by its image in the second cell, m cells back, its DOFs m x cell_dofs
@@ -95,7 +105,7 @@ def sensor_rows(track: SpatialTrackSystem, rail_idx: np.ndarray, sensors: tuple[
     ptr, idx, wts = [0], [], []
     for s0 in sensors:
         x, shift = _virtual(track, s0.x, window)
-        s = TrackSensor(s0.layer, s0.direction, x, s0.side, s0.key)
+        s = replace(s0, x=x)
         key = str(s.key)
         if s.direction not in ("vertical", "lateral", "roll"):
             raise CaseError(f"unknown sensor direction {s.direction!r}", key=key)
@@ -113,8 +123,14 @@ def sensor_rows(track: SpatialTrackSystem, rail_idx: np.ndarray, sensors: tuple[
                 w = g[0] if s.direction == "lateral" else g[1]
         elif s.layer == "slab":
             dofs, w = _slab_row(track, s.x, s.direction, key)
+        elif s.layer == "girder":
+            dofs, w = _girder_row(track, s.x, s.direction, 0.0, key)
         else:
             raise CaseError(f"unknown sensor layer {s.layer!r}", key=key)
+        if s.relative_to_girder:
+            y = track.rail_y[s.side] if s.layer == "rail" else 0.0
+            below, g = _girder_row(track, s.x, s.direction, y, key)
+            dofs, w = np.concatenate([dofs, below]), np.concatenate([w, -g])
         idx.extend(np.asarray(dofs) + shift)
         wts.extend(w)
         ptr.append(len(idx))
@@ -169,3 +185,35 @@ def element_groups(track: SpatialTrackSystem, zone: tuple[float, float], window:
     return (tuple(names), np.array(gptr, np.int64), np.array(xs, float), np.array(ptr, np.int64),
             np.array(idx, np.int64), np.array(kv, float), np.array(cv, float),
             np.array(flags, np.int64))
+
+
+def rear_anchor(track: SpatialTrackSystem, rail_idx: np.ndarray, elements_per_cell: int
+                ) -> tuple[dict[str, sp.csr_matrix], np.ndarray, np.ndarray, np.ndarray]:
+    """The moving window's rear boundary: the rails' first node made an interior node whose
+    neighbour behind (the last rail node of the cell dropped at the last shift) is held at the
+    displacement it had when it was dropped.
+
+    A free rear end would release, at every shift, the shear force, bending moment and torque
+    that the dropped rail element carried; on a rail that still vibrates behind the car this
+    starts a free-end transient that travels into the window's rear cells (measured on the
+    seed 002 3.6 m track at 200 km/h, a node there: 4.7 g RMS over a cell's passage against
+    0.08 g on the full track). Here the rails' first node keeps the dropped element's share of
+    K, M and C (the difference of the interior node one cell ahead, the numbering repeating
+    every cell, and the first node), and the element's coupling to the held node becomes a
+    load, b = -K_ab u_held (N, N m), which the kernel updates at each shift.
+
+    ``track`` the window (SI), ``rail_idx`` :func:`rail_dof_table`, ``elements_per_cell`` rail
+    elements per cell. Returns (the additions to "K", "M", "C" (n, n), the first node's rail
+    DOFs (10,), the held node's DOFs before the shift (10,), K_ab (10, 10) in N/m, N/rad)."""
+    first = rail_idx[:, 0, :].ravel()
+    inner = rail_idx[:, elements_per_cell, :].ravel()
+    held = rail_idx[:, elements_per_cell - 1, :].ravel()
+    rows, cols = np.meshgrid(first, first, indexing="ij")
+    added = {}
+    for name in ("K", "M", "C"):
+        X = sp.csr_matrix(getattr(track, name))
+        share = X[inner][:, inner].toarray() - X[first][:, first].toarray()
+        added[name] = sp.csr_matrix((share.ravel(), (rows.ravel(), cols.ravel())),
+                                    shape=X.shape)
+    coupling = sp.csr_matrix(track.K)[inner][:, held].toarray()
+    return added, first.astype(np.int64), held.astype(np.int64), np.ascontiguousarray(coupling)
