@@ -123,3 +123,24 @@ def test_element_force_maxima_equal_the_vertical_model(pair):
         error = np.max(np.abs(spatial - vertical)) / np.ptp(vertical)
         print(f"{name}: dynamic maximum difference {error:.1e} of the range {np.ptp(vertical):.0f} N")
         assert error < 1e-3
+
+
+def test_total_element_forces_equal_the_vertical_model(pair):
+    """Same run: the largest TOTAL fastener, isolator and foundation vertical force in the
+    evaluation zone (static part included, compression positive) equal the vertical model's
+    ``fastener_force_max``, ``isolator_force_max`` and ``foundation_force_max`` in its units: one
+    fastener of one rail; one rail's share of an isolator row (here one isolator); the support
+    force of one rail's share of a slab (the isolators of its half). Every sample within 2e-4 of
+    the vertical model's largest value (measured 1.4e-5, 2.0e-5, 1.7e-5 of 29.5, 26.3 and
+    111.8 kN), the largest values within 5e-5 (measured -2.5e-7, -1.6e-6, -3.9e-6)."""
+    hist, _, result, window = pair
+    for name, key in (("fastener_vertical", "fastener"), ("isolator_vertical", "isolator"),
+                      ("foundation_vertical", "foundation")):
+        vertical = hist.channels[f"{key}_force_max"].data
+        spatial = result.element_force_max[f"{name}_total"][window]
+        error = np.max(np.abs(spatial - vertical)) / np.max(vertical)
+        peak = np.max(spatial) / np.max(vertical) - 1
+        print(f"{name}: total maximum difference {error:.1e} of {np.max(vertical):.0f} N, "
+              f"peak {peak:+.1e}")
+        assert error < 2e-4
+        assert abs(peak) < 5e-5

@@ -100,11 +100,15 @@ def _element_force(r: AssessmentRun, quantity: str, what: str) -> Measured:
     ``<group>_dynamic_force``, the largest per-element dynamic force (total minus the element's
     quasi-static force under the static wheel loads at the wheels' current positions, taken per
     element before the maximum). Histories without it (older saved runs) fall back to
-    ``meta["static_<channel>"]`` (N) or, absent that, to the total force with a note.
+    ``meta["static_<channel>"]`` (N) or, absent that, to the total force with a note. Without
+    the total channel the note is the model's reason (``meta["element_forces_not_computed"]``,
+    the spatial model) or names the missing channel.
     """
     chans = r.select(quantity=quantity, direction="vertical", point="max")
     if not chans:
-        return Measured(None, note=f"not computed: no {quantity}_max channel (track without {what})")
+        reason = r.h.meta.get("element_forces_not_computed", {}).get(quantity)
+        return Measured(None, note=reason or f"not computed: no {quantity}_max channel "
+                                             f"(track without {what})")
     channel = chans[0]
     f = r.data(channel)
     total_max = float(np.max(f)) / 1000.0

@@ -259,8 +259,16 @@ def _records(inp: CoupledInputs, n_out: int, f_static: np.ndarray, bw: int):
                 s_idx=rows[1], s_w=rows[2], sensor_u=np.zeros((n_out, n_s)),
                 sensor_v=np.zeros((n_out, n_s)), sensor_a=np.zeros((n_out, n_s)), e_gptr=gptr,
                 e_x=ex, e_ptr=eptr, e_idx=eidx, e_k=ek, e_c=ec, e_abs=eabs,
-                e_max=np.zeros((n_out, len(names))), f_static=f_static, reach=MAXIMA_REACH)
+                e_max=np.zeros((n_out, len(names))), e_total=np.zeros((n_out, len(names))),
+                f_static=f_static, reach=MAXIMA_REACH)
     return R, names
+
+
+def _element_maxima(names: tuple[str, ...], R) -> dict[str, np.ndarray]:
+    """The recorded maxima by name: ``<group>`` the dynamic, ``<group>_total`` the total force."""
+    out = {name: R.e_max[:, g] for g, name in enumerate(names)}
+    out.update({f"{name}_total": R.e_total[:, g] for g, name in enumerate(names)})
+    return out
 
 
 def _raise(status: np.ndarray, inp: CoupledInputs, st: State, wk: Work) -> None:
@@ -374,7 +382,7 @@ def run_coupled(inputs: CoupledInputs, progress: Progress | None = None, *,
     return CoupledResult(time=time, vehicle_q=R.q, vehicle_qdd=R.qdd,
                          car_x=inp.x_start + inp.speed * time, wheels=R.wheels,
                          sensor_u=R.sensor_u, sensor_v=R.sensor_v, sensor_a=R.sensor_a,
-                         element_force_max={name: R.e_max[:, g] for g, name in enumerate(names)},
+                         element_force_max=_element_maxima(names, R),
                          contact_loss_steps=st.loss.copy(), flange_contact_steps=st.flange.copy(),
                          info=info)
 

@@ -15,8 +15,10 @@ _ANGLE = WHEEL_COLUMN["contact_angle"]
 
 @njit(cache=True)
 def _element_maxima(T, st, wk, R, row, x_car):
-    """Largest dynamic force (total - static under the static contact forces at the wheels'
-    present positions, u_static = K^-1 G f_static) of each group within R.reach of the train."""
+    """Largest total force (sum e_k u + e_c v: compression positive, the static part included)
+    into R.e_total and largest dynamic force (total - static under the static contact forces at
+    the wheels' present positions, u_static = K^-1 G f_static) into R.e_max, of each group
+    among its elements within R.reach of the train; |force| for the groups of R.e_abs."""
     load, us = wk.load, wk.u_static
     for j in range(wk.gd.shape[0]):
         for m in range(10):
@@ -34,6 +36,7 @@ def _element_maxima(T, st, wk, R, row, x_car):
         e0 = g0 + np.searchsorted(R.e_x[g0:g1], x_lo)
         e1 = g0 + np.searchsorted(R.e_x[g0:g1], x_hi, side="right")
         best = 0.0
+        best_total = 0.0
         for e in range(e0, e1):
             total = 0.0
             static = 0.0
@@ -46,9 +49,13 @@ def _element_maxima(T, st, wk, R, row, x_car):
             dyn = total - static
             if R.e_abs[grp] == 1:
                 dyn = abs(dyn)
+                total = abs(total)
             if e == e0 or dyn > best:
                 best = dyn
+            if e == e0 or total > best_total:
+                best_total = total
         R.e_max[row, grp] = best
+        R.e_total[row, grp] = best_total
 
 
 @njit(cache=True)

@@ -15,9 +15,13 @@ from fstcheck.track.spatial_system import SIDES, SpatialTrackSystem
 
 #: node DOFs of a rail in the kernel's order
 RAIL_NODE_DOFS = ("w", "theta", "v", "psi", "phi")
-#: element-force groups: (name, element kind, direction index in its ElementForces, |max|)
-GROUPS = (("fastener_vertical", "fasteners", 0, False), ("fastener_lateral", "fasteners", 1, True),
-          ("isolator_vertical", "isolators", 0, False), ("isolator_lateral", "isolators", 1, True))
+#: element-force groups: (name, element kind, what one element of the group is (see
+#: :func:`group_elements`), direction index in its ElementForces, |max|)
+GROUPS = (("fastener_vertical", "fasteners", "element", 0, False),
+          ("fastener_lateral", "fasteners", "element", 1, True),
+          ("isolator_vertical", "isolators", "half_row", 0, False),
+          ("isolator_lateral", "isolators", "half_row", 1, True),
+          ("foundation_vertical", "isolators", "half_slab", 0, False))
 
 
 def rail_dof_table(track: SpatialTrackSystem) -> np.ndarray:
@@ -158,22 +162,78 @@ def _element_images(x: np.ndarray, zone: tuple[float, float], track: SpatialTrac
     return sorted(out)
 
 
+def _rail_side_weights(y: np.ndarray) -> np.ndarray:
+    """(n, 2) share of each element at lateral position ``y`` (m, + right) on the [left, right]
+    rail's side of the track centre line: 1 on its side, 1/2 to each for an element on it."""
+    left = np.where(y < 0, 1.0, np.where(y > 0, 0.0, 0.5))
+    return np.stack([left, 1.0 - left], axis=1)
+
+
+def _slab_of(track: SpatialTrackSystem, x: np.ndarray) -> np.ndarray:
+    """Index of the slab (its node extent, 1e-9 m tolerance) holding each position ``x`` (m)."""
+    out = np.full(len(x), -1, np.int64)
+    for k, pts in enumerate(track.slab_x):
+        out[(pts[0] - 1e-9 <= x) & (x <= pts[-1] + 1e-9)] = k
+    if np.any(out < 0):
+        raise ValueError("an isolator lies outside every slab")
+    return out
+
+
+def group_elements(track: SpatialTrackSystem, kind: str, unit: str) -> tuple[np.ndarray, sp.csr_matrix]:
+    """The elements of a force group as sums of the track's elements of ``kind`` ("fasteners",
+    "isolators"): (x of each (m), weights W (n_group, n_elements)), so that the group's forces
+    are W times the element forces. ``unit``:
+
+    * "element": each element alone (a fastener of one rail);
+    * "half_row": the isolators of one support row (or of one slab end) on one rail's side of the
+      track centre line, an isolator on the centre line shared half to each side: the vertical
+      model's isolator element (one rail's share of a row, per_row/2 isolators);
+    * "half_slab": all isolators of one slab on one rail's side, at the slab centre: the vertical
+      model's foundation force (the support force of one rail's share of a slab).
+
+    With the seed 002 layout (two isolators per row at y = -+1.1 m) a half row is one isolator."""
+    forces = getattr(track, kind)
+    x, n = np.asarray(forces.x, float), len(forces.x)
+    if unit == "element":
+        return x, sp.identity(n, format="csr")
+    share = _rail_side_weights(np.asarray(forces.y, float))
+    if unit == "half_row":
+        where, xs = np.unique(np.round(x, 9), return_inverse=True)
+        group_x = where
+    elif unit == "half_slab":
+        xs = _slab_of(track, x)
+        group_x = np.array([0.5 * (pts[0] + pts[-1]) for pts in track.slab_x])
+    else:
+        raise ValueError(f"unknown element group unit {unit!r}")
+    rows = np.concatenate([2 * xs, 2 * xs + 1])
+    cols = np.concatenate([np.arange(n), np.arange(n)])
+    W = sp.csr_matrix((share.T.ravel(), (rows, cols)), shape=(2 * len(group_x), n))
+    used = np.flatnonzero(np.asarray(abs(W).sum(axis=1)).ravel() > 0)
+    return np.repeat(group_x, 2)[used], W[used]
+
+
 def element_groups(track: SpatialTrackSystem, zone: tuple[float, float], window: bool = False):
     """Element rows of :data:`GROUPS` inside ``zone`` (m, model x), sorted by x: (names, gptr,
-    x, ptr, idx, k, c, abs flags) for the kernel's maxima (stiffness and damping rows merged;
-    on a moving window with virtual DOFs, :func:`_element_images`)."""
+    x, ptr, idx, k, c, abs flags) for the kernel's maxima (stiffness and damping rows merged,
+    the group's elements by :func:`group_elements`; on a moving window with virtual DOFs,
+    :func:`_element_images`)."""
     names, gptr, xs, ptr, idx, kv, cv, flags = [], [0], [], [0], [], [], [], []
-    for name, kind, direction, absolute in GROUPS:
+    for name, kind, unit, direction, absolute in GROUPS:
         forces = getattr(track, kind)
-        images = _element_images(forces.x, zone, track, window)
+        if not len(forces.x):
+            continue
+        group_x, W = group_elements(track, kind, unit)
+        images = _element_images(group_x, zone, track, window)
         if not images:
             continue
-        both = sp.csr_matrix(sp.csr_matrix(forces.stiffness).astype(complex)
-                             + 1j * sp.csr_matrix(forces.damping))
+        nd = len(forces.directions)
+        stiffness = sp.csr_matrix(forces.stiffness)[direction::nd]
+        damping = sp.csr_matrix(forces.damping)[direction::nd]
+        both = sp.csr_matrix(W @ (stiffness.astype(complex) + 1j * damping))
+        both.sum_duplicates()
         both.sort_indices()
         for xv, element, shift in images:
-            r = element * len(forces.directions) + direction
-            lo, hi = both.indptr[r], both.indptr[r + 1]
+            lo, hi = both.indptr[element], both.indptr[element + 1]
             idx.extend(both.indices[lo:hi] + shift)
             kv.extend(both.data[lo:hi].real)
             cv.extend(both.data[lo:hi].imag)

@@ -150,8 +150,9 @@ class Records(NamedTuple):
     """Recorded rows (row k = step k * every): car q, qdd; wheels (n_out, n_w, 2, 6) of
     WHEEL_RECORD; sensors u, v, a (n_out, n_s) from CSR rows (``s_ptr``, ``s_idx``, ``s_w``);
     element groups (``e_gptr`` per group into the elements, sorted by ``e_x``; CSR rows
-    ``e_ptr``, ``e_idx``, ``e_k``, ``e_c``) with ``e_abs`` 1 for |dynamic| maxima; ``e_max``
-    (n_out, groups); static contact forces ``f_static`` (N) and ``reach`` (m) of the maxima."""
+    ``e_ptr``, ``e_idx``, ``e_k``, ``e_c``) with ``e_abs`` 1 for |force| maxima; ``e_max``
+    (n_out, groups) the largest dynamic and ``e_total`` the largest total force (N); static
+    contact forces ``f_static`` (N) and ``reach`` (m) of the maxima."""
 
     every: int
     q: np.ndarray
@@ -171,5 +172,6 @@ class Records(NamedTuple):
     e_c: np.ndarray
     e_abs: np.ndarray
     e_max: np.ndarray
+    e_total: np.ndarray
     f_static: np.ndarray
     reach: float

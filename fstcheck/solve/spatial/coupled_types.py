@@ -113,7 +113,10 @@ class CoupledResult:
     ``sensor_u``, ``sensor_v``, ``sensor_a`` (n_out, n_sensors) of :attr:`CoupledInputs.sensors`
     (m, m/s, m/s^2; rad for "roll"); ``element_force_max`` name -> (n_out,) largest element force
     in the evaluation zone (N), names ``fastener_vertical``, ``fastener_lateral``,
-    ``isolator_vertical``, ``isolator_lateral`` (dynamic part: total minus the static force);
+    ``isolator_vertical``, ``isolator_lateral``, ``foundation_vertical`` (dynamic part: total
+    minus the static force) and the same with ``_total`` (total force, static part included;
+    compression positive, lateral as |force|; one fastener, one rail's share of an isolator row,
+    one rail's share of a slab's isolators: :func:`fstcheck.solve.spatial.coupled_setup.group_elements`);
     ``contact_loss_steps`` and ``flange_contact_steps`` (n_wheelsets, 2) step counts;
     ``info`` solver facts for the solver block (dofs, time step, wall time, steps, ...).
     """

@@ -16,10 +16,13 @@ lead-in, as the vertical model's :mod:`fstcheck.solve.time.channels`):
   accelerations (:func:`floor_accelerations`);
 * ``rail_disp`` / ``rail_acc`` (``side``, ``point``) and ``slab_disp`` / ``slab_acc``
   (``point``), vertical (+ down) and lateral (+ right), from the track sensors;
-* ``fastener_dynamic_force`` / ``isolator_dynamic_force`` at ``point = "max"`` (N), vertical
-  and lateral: the solver's evaluation-zone maxima of the dynamic element force; and
-  ``fastener_force`` / ``isolator_force`` (total) where the solver records those
-  (:data:`ELEMENT_CHANNELS`).
+* ``fastener_force`` / ``isolator_force`` (vertical and lateral) and ``foundation_force``
+  (vertical) at ``point = "max"`` (N): the solver's evaluation-zone maxima of the total element
+  force, in the vertical model's units (one fastener of one rail; one rail's share of an isolator
+  row; the isolators of one rail's share of a slab; compression positive, the static part
+  included; lateral as |force|), and ``<group>_dynamic_force`` the maxima of the dynamic force
+  (:data:`ELEMENT_CHANNELS`). A group the run has no element of is named in
+  ``meta["element_forces_not_computed"]`` with the reason.
 """
 from __future__ import annotations
 
@@ -35,15 +38,20 @@ from fstcheck.track.spatial_system import SIDES
 from fstcheck.vehicle.spatial import body_dofs, point_kinematics
 
 __all__ = ["spatial_histories", "floor_accelerations", "wheel_channels", "car_body_channels", "track_channels",
-           "element_channels", "static_wheel_loads", "evaluation_window", "ELEMENT_CHANNELS"]
+           "element_channels", "missing_element_forces", "static_wheel_loads", "evaluation_window", "ELEMENT_CHANNELS"]
 
 #: solver maximum -> (quantity, direction): ``<group>_<direction>`` is the largest dynamic element
 #: force in the evaluation zone (total minus the element's static force, :class:`CoupledResult`),
 #: ``<group>_<direction>_total`` the largest total force where the solver records it
 ELEMENT_CHANNELS: dict[str, tuple[str, str]] = {
     f"{group}_{direction}{suffix}": (f"{group}{'' if suffix else '_dynamic'}_force", direction)
-    for group in ("fastener", "isolator") for direction in ("vertical", "lateral")
+    for group in ("fastener", "isolator", "foundation") for direction in ("vertical", "lateral")
     for suffix in ("", "_total")}
+
+#: indicator quantity -> (solver maximum, what the track needs for it)
+_ASSESSED = {"fastener_force": ("fastener_vertical_total", "fasteners"),
+             "isolator_force": ("isolator_vertical_total", "isolators"),
+             "foundation_force": ("foundation_vertical_total", "isolators")}
 
 
 def evaluation_window(time: np.ndarray, lead_in_time: float, step: float) -> np.ndarray:
@@ -135,6 +143,22 @@ def element_channels(result: CoupledResult, keep: np.ndarray) -> dict[str, Chann
     return out
 
 
+def missing_element_forces(result: CoupledResult, model: SpatialModel) -> dict[str, str]:
+    """Quantity -> reason for each assessed element force the run has no maximum of: a track
+    without such elements (a monolithic bed has no isolators), or none in the evaluation zone."""
+    out = {}
+    for quantity, (name, kind) in _ASSESSED.items():
+        if name in result.element_force_max:
+            continue
+        if not len(getattr(model.inputs.track, kind).x):
+            out[quantity] = f"not computed: the track has no {kind}"
+        else:
+            zone = model.inputs.evaluation_zone
+            out[quantity] = (f"not computed: no {kind} in the evaluation zone "
+                             f"({zone[0]:.2f}-{zone[1]:.2f} m); lengthen run.distance")
+    return out
+
+
 def static_wheel_loads(result: CoupledResult) -> np.ndarray:
     """Static wheel load of each wheelset's wheels (N, (n_wheelsets,)): the mean of left and
     right P in the first recorded sample, the static equilibrium the run starts from (the
@@ -168,6 +192,9 @@ def _meta(result: CoupledResult, model: SpatialModel) -> dict:
         "wall_time_s": float(result.info.get("wall_time", 0.0)),
         "rail_elements": len(inputs.track.rail_x) - 1,
     }
+    missing = missing_element_forces(result, model)
+    if missing:
+        meta["element_forces_not_computed"] = missing
     if inputs.curve is not None:
         meta["track_segments"] = model.track_segments()
         meta["unbalanced_lateral_acceleration"] = model.unbalanced_lateral_acceleration()
