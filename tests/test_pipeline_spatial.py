@@ -178,3 +178,28 @@ def test_moving_window_matches_the_full_track_through_run_case(tmp_path):
     for ind, error in errors.items():
         rail_rms = ind.startswith("rail_") and ind.endswith("acceleration_rms")
         assert abs(error) < (0.01 if rail_rms else 1e-5), ind
+
+
+def test_spatial_run_assesses_the_element_forces(tmp_path):
+    """A 30 m tangent run of the cut-down seed 002 case through run_case (spatial model, limits
+    of fastener, isolator and foundation force given in the case's [limits], kN): the three
+    indicators have finite values, the case's limits and a pass/fail; the value is the largest
+    dynamic force and the note names the largest total force, which lies between the static
+    share of one fastener (0.363 P0 under a standing wheel, tests/test_spatial_element_forces.py)
+    and P0 for a fastener, above the dynamic value for each."""
+    limits = {"fastener_force": 50.0, "isolator_force": 60.0, "foundation_force": 250.0}
+    extra = "[limits]\n" + "".join(f"{k} = {v}\n" for k, v in limits.items())
+    case = short_spatial_case(tmp_path, extra=extra)
+    (cond,) = run_case(case, conditions=[case.conditions[0]]).conditions
+    assert cond.solver.model == "spatial"
+    inds = {i.id: i for i in cond.indicators}
+    totals = {}
+    for ind, limit in limits.items():
+        i = inds[ind]
+        assert i.value is not None and math.isfinite(i.value) and i.value > 0, (ind, i.note)
+        assert i.limit == limit and i.source == "case [limits]" and i.passed is True, ind
+        totals[ind] = float(i.note.split("max total force (static + dynamic) ")[1].split()[0])
+        assert totals[ind] > i.value, ind
+    p0 = case.vehicle.static_wheel_load / 1000.0
+    assert 0.363 * p0 < totals["fastener_force"] < p0
+    print({k: (inds[k].value, totals[k]) for k in limits}, p0)
