@@ -199,8 +199,9 @@ def test_moving_window_matches_the_full_track():
     lateral (0.3 mm / 8 m) harmonics, 1.2 s, on the seed 002 track: a 95 m moving window (30 m
     behind the car, 45 m ahead) against the 140 m full track. Wheel loads within 3e-3 of their
     range (measured 1.8e-3), rail and slab vertical displacement within 1e-4 of the largest
-    (measured 2.0e-5), rail lateral displacement 3e-3 (measured 1.05e-3), dynamic element maxima
-    within 5e-3 of their range (measured 2.4e-3), rail vertical acceleration RMS within 1 %
+    (measured 2.0e-5), rail lateral displacement 3e-3 (measured 1.05e-3), element maxima
+    (dynamic and total, fastener, isolator and foundation) within 5e-3 of their range (measured
+    2.9e-3), rail vertical acceleration RMS within 1 %
     (measured 0.35 %). The rail's lateral acceleration RMS: +1.75 % (not asserted; +12.5 % with
     the window's former free rear end, first read as the clamped front's effect)."""
     vehicle = crh6()

@@ -157,6 +157,12 @@ def test_assessment_gets_every_lateral_indicator(hist, case):
     assert inds["fastener_force"].value == pytest.approx(10.0)
     assert inds["isolator_force"].value == pytest.approx(4.0)
     assert inds["rail_lateral_displacement"].value > 0
+    # the synthetic record has no foundation maximum: the reason is the model's, not "track
+    # without a foundation"
+    foundation = inds["foundation_force"]
+    assert foundation.value is None
+    assert foundation.note.startswith("not computed: no slab centre in the evaluation zone (")
+    assert hist.meta["element_forces_not_computed"] == {"foundation_force": foundation.note}
 
 
 def test_curve_meta(case):

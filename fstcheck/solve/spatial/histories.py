@@ -48,10 +48,10 @@ ELEMENT_CHANNELS: dict[str, tuple[str, str]] = {
     for group in ("fastener", "isolator", "foundation") for direction in ("vertical", "lateral")
     for suffix in ("", "_total")}
 
-#: indicator quantity -> (solver maximum, what the track needs for it)
-_ASSESSED = {"fastener_force": ("fastener_vertical_total", "fasteners"),
-             "isolator_force": ("isolator_vertical_total", "isolators"),
-             "foundation_force": ("foundation_vertical_total", "isolators")}
+#: indicator quantity -> (solver maximum, the track's elements it needs, where an element lies)
+_ASSESSED = {"fastener_force": ("fastener_vertical_total", "fasteners", "fastener"),
+             "isolator_force": ("isolator_vertical_total", "isolators", "isolator row"),
+             "foundation_force": ("foundation_vertical_total", "isolators", "slab centre")}
 
 
 def evaluation_window(time: np.ndarray, lead_in_time: float, step: float) -> np.ndarray:
@@ -147,14 +147,14 @@ def missing_element_forces(result: CoupledResult, model: SpatialModel) -> dict[s
     """Quantity -> reason for each assessed element force the run has no maximum of: a track
     without such elements (a monolithic bed has no isolators), or none in the evaluation zone."""
     out = {}
-    for quantity, (name, kind) in _ASSESSED.items():
+    for quantity, (name, kind, element) in _ASSESSED.items():
         if name in result.element_force_max:
             continue
         if not len(getattr(model.inputs.track, kind).x):
             out[quantity] = f"not computed: the track has no {kind}"
         else:
             zone = model.inputs.evaluation_zone
-            out[quantity] = (f"not computed: no {kind} in the evaluation zone "
+            out[quantity] = (f"not computed: no {element} in the evaluation zone "
                              f"({zone[0]:.2f}-{zone[1]:.2f} m); lengthen run.distance")
     return out
 
