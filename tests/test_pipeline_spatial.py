@@ -156,9 +156,11 @@ def test_moving_window_matches_the_full_track_through_run_case(tmp_path):
     run_case with run.moving_window true and false: the window is used (fewer DOFs, the solver
     block says so) and every indicator agrees with the full-track run: the rail accelerations'
     RMS within 1 % (the coupled solver's window test: rail vertical acceleration RMS within 1 %,
-    measured 0.15 %; here -0.25 % vertical, +0.15 % lateral), every other indicator within 1e-5
-    (measured: 3.6e-6 slab vertical acceleration RMS, below 1e-6 for the wheel-rail forces, car
-    accelerations, ride indices and displacements). A curve condition of the same case (80 m
+    measured 0.15 %; here -0.25 % vertical, +0.15 % lateral), the fastener, isolator and
+    foundation force within 1e-4 (as tests/test_spatial_window.py; here 9.2e-6, 3.9e-7,
+    -1.7e-6), every other indicator within 1e-5 (measured: 3.6e-6 slab vertical acceleration
+    RMS, below 1e-6 for the wheel-rail forces, car accelerations, ride indices and
+    displacements). A curve condition of the same case (80 m
     run, 140 km/h, R 1100 m, 10 m transitions, 1e-4 s; not a test, its cost) agreed within
     1.8e-4 for the rail accelerations' RMS and 6e-6 for every other indicator.
     """
@@ -177,7 +179,8 @@ def test_moving_window_matches_the_full_track_through_run_case(tmp_path):
     print("window vs full track, relative:", {k: f"{e:+.1e}" for k, e in errors.items()})
     for ind, error in errors.items():
         rail_rms = ind.startswith("rail_") and ind.endswith("acceleration_rms")
-        assert abs(error) < (0.01 if rail_rms else 1e-5), ind
+        element = ind in ("fastener_force", "isolator_force", "foundation_force")
+        assert abs(error) < (0.01 if rail_rms else 1e-4 if element else 1e-5), ind
 
 
 def test_spatial_run_assesses_the_element_forces(tmp_path):
