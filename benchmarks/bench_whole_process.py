@@ -21,8 +21,8 @@ Scenarios (each a fresh ``python -m fstcheck.cli ...`` subprocess, timed from st
   350/450/550 mm x 3 straight conditions), serial and ``--jobs 2``, result cache off;
 * ``sweep-daskN`` (with ``--dask N``): the same sweep on a local Dask cluster of N worker
   processes started by the benchmark (``--scheduler ADDRESS``; this checkout only);
-* ``long``: a 40 km run of the seed 002 4.8 m case at 160 km/h (``--force``: a revision whose
-  estimate refuses it still runs it), moving window, result cache off; N = 1 unless ``-n`` is
+* ``long``: a 40 km run of the seed 002 4.8 m case at 160 km/h on the vertical model (``--force``:
+  a revision whose estimate refuses it still runs it), moving window, result cache off; N = 1 unless ``-n`` is
   given with ``--only long`` (about five minutes a run); its peak memory is the figure.
 
 Beside the wall time the table gives the solver's own time (sum of ``solver.wall_time_s`` in the
@@ -89,7 +89,7 @@ def _write_cases(tmp: Path, root: Path = ROOT) -> None:
     long = tmp / "long-40km.toml"
     long.write_text(f'extends = "{(cases / "seed002-crh6-fst-4.8m.toml").as_posix()}"\n'
                     'schema = 1\nname = "long-40km"\n[run]\ndistance = "40 km"\nlead_in = "20 m"\n'
-                    'moving_window = true\n[[condition]]\nname = "straight-160"\nspeed = "160 km/h"\n',
+                    'moving_window = true\nmodel = "vertical"\n[[condition]]\nname = "straight-160"\nspeed = "160 km/h"\n',
                     encoding="utf-8")
     one = tmp / "one-condition.toml"
     one.write_text(f'extends = "{(cases / "seed002-crh6-fst-4.8m.toml").as_posix()}"\n'
