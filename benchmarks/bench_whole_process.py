@@ -89,7 +89,8 @@ def _write_cases(tmp: Path, root: Path = ROOT) -> None:
     long = tmp / "long-40km.toml"
     long.write_text(f'extends = "{(cases / "seed002-crh6-fst-4.8m.toml").as_posix()}"\n'
                     'schema = 1\nname = "long-40km"\n[run]\ndistance = "40 km"\nlead_in = "20 m"\n'
-                    'moving_window = true\nmodel = "vertical"\n[[condition]]\nname = "straight-160"\nspeed = "160 km/h"\n',
+                    'moving_window = true\nmodel = "vertical"\n'
+                    '[[condition]]\nname = "straight-160"\nspeed = "160 km/h"\n',
                     encoding="utf-8")
     one = tmp / "one-condition.toml"
     one.write_text(f'extends = "{(cases / "seed002-crh6-fst-4.8m.toml").as_posix()}"\n'
