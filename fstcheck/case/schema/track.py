@@ -268,7 +268,7 @@ class SideIsolatorModel(CaseTable):
     lateral_positions: list[LengthAny] | None = Field(None, description=(
         "lateral position y of each side isolator of a slab end, from the track centre line, "
         "right positive (m, spatial model; count_per_end values); default: half on each side "
-        "face of the slab, y = -+width/2 (even count_per_end)"))
+        "face of the slab, y = -+width/2 (even count_per_end); unused when count_per_end = 0"))
 
 
 class JointModel(CaseTable):
