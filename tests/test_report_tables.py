@@ -117,6 +117,8 @@ def test_variant_labels_and_lengths():
     assert variant_label({"track.slab.length": "4.8 m", "track.slab.thickness": "450 mm"}) == "L = 4.8 m, h = 450 mm"
     assert variant_label({"track.slab.length": "3.6m"}) == "L = 3.6 m"
     assert variant_label({"side_isolators": True}) == "with side isolators"
+    assert (variant_label({"track.side_isolator.count_per_end": 0})
+            == "side isolators per slab end = 0")
     assert length_in_metres("350 mm") == pytest.approx(0.35)
     assert length_in_metres("1100 m") == 1100.0  # e.g. a curve radius: any key with a length
     assert length_in_metres(0.35) is None  # bare numbers carry no unit here (the sweep adds it)

@@ -32,7 +32,8 @@ _DECIMALS = {"kN": 3, "N": 1, "g": 3, "mm": 3, "m": 4, "m/s^2": 3, "m/s²": 3, "
              "Hz": 2, "%": 1, "kN/mm": 2, "s": 3}
 _DEFAULT_DECIMALS = 3
 #: short symbols of varied keys in variant labels (seed 002: "L = 3.6 m", "h = 350 mm")
-_SYMBOLS = {"track.slab.length": "L", "track.slab.thickness": "h", "track.slab.width": "b"}
+_SYMBOLS = {"track.slab.length": "L", "track.slab.thickness": "h", "track.slab.width": "b",
+            "track.side_isolator.count_per_end": "side isolators per slab end"}
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 
 def unit_shown(unit: str | None) -> bool:
@@ -144,7 +145,8 @@ def format_varied(value: Any) -> str:
 
 
 def key_symbol(key: str) -> str:
-    """The name of a varied key in labels: "L" for track.slab.length, else the key without
+    """The name of a varied key in labels: "L" for track.slab.length ("h" thickness, "b" width,
+    "side isolators per slab end" for track.side_isolator.count_per_end), else the key without
     its "track." prefix."""
     return _SYMBOLS.get(key) or (key[len("track."):] if key.startswith("track.") else key)
 
