@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import pint
+import pytest
 
 from fstcheck import units
 
@@ -86,9 +87,15 @@ def test_pint_is_imported_without_dask_and_dask_still_imports():
     import sys
 
     code = ("import sys, fstcheck.units as u\n"
-            "assert 'dask' not in sys.modules and not u.pint.compat.HAS_DASK\n"
+            "print('dask' in sys.modules, u.pint.compat.HAS_DASK)\n"
             "before = u.ureg('140 km/h').to('m/s').magnitude\n"
             "import dask.distributed\n"
-            "assert u.ureg('140 km/h').to('m/s').magnitude == before\n"
-            "assert abs(before - 140 / 3.6) < 1e-14\n")
-    subprocess.run([sys.executable, "-c", code], check=True)
+            "print(repr(before), repr(u.ureg('140 km/h').to('m/s').magnitude))\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    first, second = proc.stdout.splitlines()
+    assert first == "False False"  # no dask at import, pint told it is absent
+    before, after = (float(x) for x in second.split())
+    assert after == before  # the registry still works once dask is imported
+    assert before == pytest.approx(140 / 3.6, abs=1e-14)
