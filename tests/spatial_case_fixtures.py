@@ -36,12 +36,13 @@ CONDITIONS = "".join(
                                       ("curve-160", 160, 1500, 110)))
 
 
-def short_spatial_case(tmp_path: Path, run: str = "", extra: str = "") -> Case:
-    """The cut-down seed 002 4.8 m case (``run`` lines replace the [run] table's body,
-    ``extra`` is appended)."""
+def short_spatial_case_file(tmp_path: Path, run: str = "", extra: str = "",
+                            conditions: str = CONDITIONS, name: str = "short-spatial") -> Path:
+    """The cut-down seed 002 4.8 m case file ``tmp_path/<name>.toml`` (``run`` lines replace the
+    [run] table's body, ``conditions`` the five conditions, ``extra`` is appended)."""
     text = f'''extends = "{CASE_48.as_posix()}"
 schema = 1
-name = "seed002-4.8m-short-spatial"
+name = "seed002-4.8m-{name}"
 
 [vehicle]
 wheel_profile = "s1002"
@@ -51,11 +52,44 @@ rolling_circle_span = "1500 mm"
 [track.rail]
 profile = "uic60"
 
-{CONDITIONS}
+{conditions}
 [run]
 {run or 'distance = "30 m"' + chr(10) + 'lead_in = "20 m"'}
 {extra}
 '''
-    path = tmp_path / "short-spatial.toml"
+    path = tmp_path / f"{name}.toml"
     path.write_text(text, encoding="utf-8")
-    return load_case(path)
+    return path
+
+
+def short_spatial_case(tmp_path: Path, run: str = "", extra: str = "") -> Case:
+    """The cut-down seed 002 4.8 m case, loaded (:func:`short_spatial_case_file`)."""
+    return load_case(short_spatial_case_file(tmp_path, run, extra))
+
+
+def window_against_full_track(case_file: Path, overrides: dict, pick) -> tuple[dict, dict]:
+    """``run_case`` of the condition ``pick(case)`` of ``case_file`` (with ``overrides``) on the
+    moving window and on the full track: (indicator values by window flag, DOFs by window
+    flag); asserts that each run used the window it was given."""
+    from fstcheck.pipeline import run_case
+
+    values, dofs = {}, {}
+    for window in (True, False):
+        case = load_case(case_file, overrides={**overrides, "run.moving_window": window})
+        (cond,) = run_case(case, conditions=[pick(case)]).conditions
+        assert cond.solver.extra["moving_window"] is window
+        dofs[window] = cond.solver.dofs
+        values[window] = {i.id: i.value for i in cond.indicators if i.value is not None}
+    return values, dofs
+
+
+def assert_window_tolerance(values: dict) -> None:
+    """The moving window's documented accuracy against the full track, indicator by indicator:
+    rail acceleration RMS 1 %, fastener / isolator / foundation force 1e-4 (their static part is
+    solved on the window's own stiffness), every other indicator 1e-5 (relative)."""
+    errors = {ind: values[True][ind] / full - 1.0 for ind, full in values[False].items() if full}
+    print("window vs full track, relative:", {k: f"{e:+.1e}" for k, e in errors.items()})
+    for ind, error in errors.items():
+        rail_rms = ind.startswith("rail_") and ind.endswith("acceleration_rms")
+        element = ind in ("fastener_force", "isolator_force", "foundation_force")
+        assert abs(error) < (0.01 if rail_rms else 1e-4 if element else 1e-5), ind

@@ -17,7 +17,8 @@ from fstcheck.case import load_case
 from fstcheck.pipeline import (SPATIAL_INDICATORS, condition_limits, plan_case, resolve_model, run_case,
                                run_condition)
 
-from spatial_case_fixtures import CASE_48, short_spatial_case
+from spatial_case_fixtures import (CASE_48, assert_window_tolerance, short_spatial_case,
+                                   window_against_full_track)
 from test_spatial_histories import synthetic_record
 
 
@@ -166,21 +167,10 @@ def test_moving_window_matches_the_full_track_through_run_case(tmp_path):
     """
     base = short_spatial_case(tmp_path, run='distance = "70 m"\nlead_in = "20 m"\n'
                               'track_margin = "10 m"\ntime_step = "2e-4 s"')
-    values, dofs = {}, {}
-    for window in (True, False):
-        case = load_case(base.source_file, overrides={"run.moving_window": window})
-        (cond,) = run_case(case, conditions=[case.conditions[2]]).conditions
-        assert cond.solver.extra["moving_window"] is window
-        dofs[window] = cond.solver.dofs
-        values[window] = {i.id: i.value for i in cond.indicators if i.value is not None}
+    values, dofs = window_against_full_track(base.source_file, {}, lambda c: c.conditions[2])
     assert dofs[True] < dofs[False]
     assert set(SPATIAL_INDICATORS) <= set(values[False]) and values[True].keys() == values[False].keys()
-    errors = {ind: values[True][ind] / full - 1.0 for ind, full in values[False].items() if full}
-    print("window vs full track, relative:", {k: f"{e:+.1e}" for k, e in errors.items()})
-    for ind, error in errors.items():
-        rail_rms = ind.startswith("rail_") and ind.endswith("acceleration_rms")
-        element = ind in ("fastener_force", "isolator_force", "foundation_force")
-        assert abs(error) < (0.01 if rail_rms else 1e-4 if element else 1e-5), ind
+    assert_window_tolerance(values)
 
 
 def test_spatial_run_assesses_the_element_forces(tmp_path):

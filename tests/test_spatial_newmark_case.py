@@ -8,38 +8,16 @@ from pathlib import Path
 import pytest
 
 from fstcheck.cli import main
-
-ROOT = Path(__file__).resolve().parents[1]
-CASE_48 = ROOT / "cases" / "seed002-crh6-fst-4.8m.toml"
+from spatial_case_fixtures import short_spatial_case_file
 
 
 def _case(tmp_path: Path, integrator: str) -> Path:
-    """The seed 002 4.8 m case, its straight-140 condition only, 15 m after a 10 m lead-in on
-    the spatial model (S1002 on UIC60 as tests/spatial_case_fixtures.py)."""
-    path = tmp_path / f"{integrator}.toml"
-    path.write_text(f'''extends = "{CASE_48.as_posix()}"
-schema = 1
-name = "seed002-4.8m-{integrator}"
-
-[vehicle]
-wheel_profile = "s1002"
-flange_back_distance = "1360 mm"
-rolling_circle_span = "1500 mm"
-
-[track.rail]
-profile = "uic60"
-
-[[condition]]
-name = "straight-140"
-speed = "140 km/h"
-
-[run]
-distance = "15 m"
-lead_in = "10 m"
-model = "spatial"
-integrator = "{integrator}"
-''', encoding="utf-8")
-    return path
+    """The cut-down seed 002 4.8 m case (tests/spatial_case_fixtures.py), its straight-140
+    condition only, 15 m after a 10 m lead-in on the spatial model."""
+    return short_spatial_case_file(
+        tmp_path, run=f'distance = "15 m"\nlead_in = "10 m"\nmodel = "spatial"\n'
+                      f'integrator = "{integrator}"',
+        conditions='[[condition]]\nname = "straight-140"\nspeed = "140 km/h"\n', name=integrator)
 
 
 @pytest.mark.slow

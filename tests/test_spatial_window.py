@@ -12,12 +12,13 @@ import numpy as np
 import pytest
 
 from fstcheck.case import load_case
-from fstcheck.pipeline import run_case
-from fstcheck.solve.spatial.coupled_setup import rail_dof_table, rear_anchor
+from fstcheck.solve.spatial.coupled_setup import rail_dof_table
 from fstcheck.solve.spatial.from_case import build_spatial_model
+from fstcheck.solve.time.timeline import rear_boundary
 from fstcheck.track import cell_length, track_spec_from_case
 from fstcheck.track.spatial_assemble import build_spatial_track
 from fstcheck.track.spatial_case import spatial_track_geometry
+from spatial_case_fixtures import assert_window_tolerance, window_against_full_track
 
 CASE_36 = Path(__file__).resolve().parents[1] / "cases" / "seed002-crh6-fst-3.6m.toml"
 #: the cut-down 200 km/h run: 10 m end margins (window 31.7 m behind the car, 60 m ahead), 20 m
@@ -37,7 +38,7 @@ def window_model():
 
 
 def test_rear_node_keeps_the_dropped_rail_element_and_loads_the_held_node():
-    """The rails' first node of the window with the additions of ``rear_anchor`` has the K, M
+    """The rails' first node of the window with the additions of ``rear_boundary`` has the K, M
     and C rows of the interior node one cell ahead (the numbering repeats every cell; 1e-14 of
     the largest entry, measured 1.9e-15), except the coupling to the held node, which is
     returned as K_ab; the added stiffness is the Euler-Bernoulli end block of the rail element
@@ -48,24 +49,29 @@ def test_rear_node_keeps_the_dropped_rail_element_and_loads_the_held_node():
     track = build_spatial_track(spec, 4 * cell_length(spec), spatial_track_geometry(case))
     rail_idx = rail_dof_table(track)
     per_cell = (len(track.rail_x) - 1) // track.n_cells
-    added, first, held, coupling = rear_anchor(track, rail_idx, per_cell)
+    added, first, held, coupling = rear_boundary(track.K, track.M, track.C, track.cell_dofs)
     nP = track.cell_dofs
-    inner = rail_idx[:, per_cell, :].ravel()
-    assert np.array_equal(first + nP, inner)
-    assert np.array_equal(held, rail_idx[:, per_cell - 1, :].ravel())
+    # only the rail elements cross a cell boundary on this track: the loaded DOFs are the rails'
+    # first node, the held ones the last rail node of the cell behind
+    assert np.array_equal(first, np.sort(rail_idx[:, 0, :].ravel()))
+    assert np.array_equal(held, np.sort(rail_idx[:, per_cell - 1, :].ravel()))
+    inner = first + nP
     for name in ("K", "M", "C"):
         X = getattr(track, name).tocsr()
         rows = (X + added[name]).tocsr()[first][:, :2 * nP].toarray()
         ahead = X[inner][:, nP:3 * nP].toarray()
         scale = max(np.abs(ahead).max(), 1.0)
         assert np.abs(rows - ahead[:, :2 * nP]).max() <= 1e-14 * scale, name
+        rest = added[name].tocsr()[np.setdiff1d(np.arange(nP), first)]  # no other element
+        assert (abs(rest).max() if rest.nnz else 0.0) <= 1e-14 * scale, name  # crosses: round-off
         behind = X[inner][:, :nP].toarray()  # the interior node's coupling behind it:
         others = np.setdiff1d(np.arange(nP), held)  # the held node's only
         assert not np.any(behind[:, others]), name
     assert np.array_equal(coupling, track.K.tocsr()[inner][:, held].toarray())
     EI = spec.rail.EI
     length = track.rail_x[per_cell] - track.rail_x[per_cell - 1]
-    block = added["K"].tocsr()[first[:2]][:, first[:2]].toarray()  # left rail (w, theta)
+    left = rail_idx[0, 0, :2]  # left rail (w, theta)
+    block = added["K"].tocsr()[left][:, left].toarray()
     assert block[0, 0] == pytest.approx(12 * EI / length ** 3, rel=1e-14)
     assert block[1, 1] == pytest.approx(4 * EI / length, rel=1e-14)
     assert abs(block[0, 1]) == pytest.approx(6 * EI / length ** 2, rel=1e-14)
@@ -88,19 +94,8 @@ def test_cut_down_seed002_case_on_the_window_matches_the_full_track(window_model
     joint = max(s.x for s in model.inputs.sensors if s.key.point == "slab_joint")
     assert joint / period == pytest.approx(round(joint / period), abs=1e-9)
     assert model.inputs.speed * model.inputs.duration > joint + 2 * period
-    values, dofs = {}, {}
-    for window in (True, False):
-        run = load_case(CASE_36, overrides={**CUT_DOWN, "run.moving_window": window})
-        (cond,) = run_case(run, conditions=[_straight_200(run)]).conditions
-        assert cond.solver.extra["moving_window"] is window
-        dofs[window] = cond.solver.dofs
-        values[window] = {i.id: i.value for i in cond.indicators if i.value is not None}
+    values, dofs = window_against_full_track(CASE_36, CUT_DOWN, _straight_200)
     assert dofs[True] < dofs[False]
     assert values[True].keys() == values[False].keys()
     assert {"rail_vertical_acceleration_rms", "rail_lateral_acceleration_rms"} <= set(values[True])
-    errors = {ind: values[True][ind] / full - 1.0 for ind, full in values[False].items() if full}
-    print("window vs full track, relative:", {k: f"{e:+.1e}" for k, e in errors.items()})
-    for ind, error in errors.items():
-        rail_rms = ind.startswith("rail_") and ind.endswith("acceleration_rms")
-        element = ind in ("fastener_force", "isolator_force", "foundation_force")
-        assert abs(error) < (0.01 if rail_rms else 1e-4 if element else 1e-5), ind
+    assert_window_tolerance(values)

@@ -26,7 +26,7 @@ from fstcheck.contact.layer import FORCE, WHEEL_COLUMN, check_status
 from fstcheck.solve.spatial import coupled_car_newmark as cnk
 from fstcheck.solve.spatial import coupled_kernel as ck
 from fstcheck.solve.spatial.coupled_setup import (element_groups, load_matrix, rail_dof_table,
-                                                  rear_anchor, sensor_rows)
+                                                  sensor_rows)
 from fstcheck.solve.spatial.coupled_structs import (ContactArrays, Records, State, TrackArrays,
                                                     Work)
 from fstcheck.solve.spatial.coupled_types import (WHEEL_RECORD, CoupledInputs, CoupledResult,
@@ -35,7 +35,7 @@ from fstcheck.solve.spatial.rigid_track import curve_inputs, static_start, tange
 from fstcheck.solve.spatial.coupled_band import solve_split
 from fstcheck.solve.time.banded import band_solve_generic, factor_rows, split_factor
 from fstcheck.solve.time.excitation import spline_coefficients
-from fstcheck.solve.time.timeline import FRONT_CLAMP_STIFFNESS
+from fstcheck.solve.time.timeline import FRONT_CLAMP_STIFFNESS, rear_boundary
 
 #: placeholder of the mass matrix's partition on a full track (no window shifts)
 _NO_SPLIT = (np.zeros((1, 1)), np.ones(1), np.zeros((1, 1)), np.ones(1), np.zeros((0, 0)),
@@ -135,7 +135,7 @@ def _track_arrays(inp: CoupledInputs) -> tuple[TrackArrays, int]:
     if window is not None:  # the front rail ends clamped: ahead of the car at rest
         d = np.zeros(tr.n_dofs)
         d[rail_idx[:, -1, :].ravel()] = FRONT_CLAMP_STIFFNESS
-        added, *held = rear_anchor(tr, rail_idx, window["elements_per_cell"])
+        added, *held = rear_boundary(K, M, C, tr.cell_dofs)
         rear = dict(zip(rear, held))
         K = (K + sp.diags(d) + added["K"]).tocsr()
         M, C = (M + added["M"]).tocsr(), (C + added["C"]).tocsr()

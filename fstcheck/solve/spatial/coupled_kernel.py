@@ -25,7 +25,7 @@ from fstcheck.solve.spatial.coupled_contact import (FAIL_NEWTON, contact_solve,
                                                     wheelset_phi)
 from fstcheck.solve.spatial.coupled_record import record
 from fstcheck.solve.spatial.rigid_kernel import _row, _suspension, add_wheelset_forces
-from fstcheck.solve.time.track_steps import _shape
+from fstcheck.solve.time.track_steps import _add_rear_load, _shape, shift_cells
 
 #: failure codes (0 ok; 1 outside the table and 2 not Hertzian as the contact layer; FAIL_NEWTON 4)
 FAIL_NONFINITE, FAIL_LEFT_TRACK = 3, 5
@@ -146,49 +146,21 @@ def contact_flexibility(st, wk):
 
 
 @njit(cache=True)
-def _hold_rear(T, st):
-    """Before a shift: the load b = -K_ab u_b (N, N m) on the rails' next first node of the
-    held node b, the last rail node of the cell about to be dropped, at its present
-    displacement (:func:`fstcheck.solve.spatial.coupled_setup.rear_anchor`)."""
-    for i in range(T.rear_dofs.shape[0]):
-        acc = 0.0
-        for j in range(T.held_dofs.shape[0]):
-            acc += T.held_k[i, j] * st.u[T.held_dofs[j]]
-        st.rear_load[i] = -acc
-
-
-@njit(cache=True)
-def _add_rear_load(T, st, r):
-    """r += b, the held rear node's load on the rails' first node (none on a full track)."""
-    for i in range(T.rear_dofs.shape[0]):
-        r[T.rear_dofs[i]] += st.rear_load[i]
-
-
-@njit(cache=True)
 def shift_window(T, st, wk, x_car, h):
     """Moving window: when the leading wheel has advanced one cell past T.shift_at, drop the
     rear cell and append one at rest in front (the state shifts by T.cell_dofs, the origin by
-    T.period, every cached column is recomputed), hold the dropped cell's last rail node at its
-    present displacement (the load b on the rails' new first node, :func:`_hold_rear`) and make
-    the accelerations consistent with the new window's equations of motion at the wheels'
-    present positions (car at x_car, m), M a = G f + b - K u - C v (else the
-    average-acceleration rule carries the cut as an undamped oscillation of a); y1 follows.
+    T.period, every cached column is recomputed), hold the dropped cell's nodes that join the
+    new first cell at their present displacement (the load b on the rails' new first node;
+    :func:`fstcheck.solve.time.track_steps.shift_cells`) and make the accelerations consistent
+    with the new window's equations of motion at the wheels' present positions (car at x_car,
+    m), M a = G f + b - K u - C v (else the average-acceleration rule carries the cut as an
+    undamped oscillation of a); y1 follows.
     Returns False when a wheel is off the window."""
     nP = T.cell_dofs
     if nP <= 0 or x_car + T.wheelset_x.max() - st.origin[0] <= T.shift_at:
         return True
-    _hold_rear(T, st)
+    shift_cells(T, st)
     u, v, a, n = st.u, st.v, st.a, st.u.shape[0]
-    for i in range(n - nP):
-        u[i] = u[i + nP]
-        v[i] = v[i + nP]
-        a[i] = a[i + nP]
-    for i in range(n - nP, n):
-        u[i] = 0.0
-        v[i] = 0.0
-        a[i] = 0.0
-    st.window[0] += 1
-    st.origin[0] += T.period
     for j in range(st.elem.shape[0]):
         st.elem[j] = max(st.elem[j] - T.elements_per_cell, 0)
         st.flex_elem[j] = -2

@@ -245,35 +245,3 @@ def element_groups(track: SpatialTrackSystem, zone: tuple[float, float], window:
     return (tuple(names), np.array(gptr, np.int64), np.array(xs, float), np.array(ptr, np.int64),
             np.array(idx, np.int64), np.array(kv, float), np.array(cv, float),
             np.array(flags, np.int64))
-
-
-def rear_anchor(track: SpatialTrackSystem, rail_idx: np.ndarray, elements_per_cell: int
-                ) -> tuple[dict[str, sp.csr_matrix], np.ndarray, np.ndarray, np.ndarray]:
-    """The moving window's rear boundary: the rails' first node made an interior node whose
-    neighbour behind (the last rail node of the cell dropped at the last shift) is held at the
-    displacement it had when it was dropped.
-
-    A free rear end would release, at every shift, the shear force, bending moment and torque
-    that the dropped rail element carried; on a rail that still vibrates behind the car this
-    starts a free-end transient that travels into the window's rear cells (measured on the
-    seed 002 3.6 m track at 200 km/h, a node there: 4.7 g RMS over a cell's passage against
-    0.08 g on the full track). Here the rails' first node keeps the dropped element's share of
-    K, M and C (the difference of the interior node one cell ahead, the numbering repeating
-    every cell, and the first node), and the element's coupling to the held node becomes a
-    load, b = -K_ab u_held (N, N m), which the kernel updates at each shift.
-
-    ``track`` the window (SI), ``rail_idx`` :func:`rail_dof_table`, ``elements_per_cell`` rail
-    elements per cell. Returns (the additions to "K", "M", "C" (n, n), the first node's rail
-    DOFs (10,), the held node's DOFs before the shift (10,), K_ab (10, 10) in N/m, N/rad)."""
-    first = rail_idx[:, 0, :].ravel()
-    inner = rail_idx[:, elements_per_cell, :].ravel()
-    held = rail_idx[:, elements_per_cell - 1, :].ravel()
-    rows, cols = np.meshgrid(first, first, indexing="ij")
-    added = {}
-    for name in ("K", "M", "C"):
-        X = sp.csr_matrix(getattr(track, name))
-        share = X[inner][:, inner].toarray() - X[first][:, first].toarray()
-        added[name] = sp.csr_matrix((share.ravel(), (rows.ravel(), cols.ravel())),
-                                    shape=X.shape)
-    coupling = sp.csr_matrix(track.K)[inner][:, held].toarray()
-    return added, first.astype(np.int64), held.astype(np.int64), np.ascontiguousarray(coupling)

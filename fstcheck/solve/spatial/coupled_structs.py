@@ -18,7 +18,7 @@ class TrackArrays(NamedTuple):
     car centre). Moving window (else ``cell_dofs`` 0): ``cell_dofs``, ``period`` (m),
     ``elements_per_cell``, ``shift_at`` (m, window x of the leading wheel that triggers a
     shift), K as CSR (``k_ptr``, ``k_idx``, ``k_val``), M's partition ``splitM`` and the rear
-    boundary (:func:`.coupled_setup.rear_anchor`): the rails' first-node DOFs ``rear_dofs``,
+    boundary (:func:`fstcheck.solve.time.timeline.rear_boundary`): the rails' first-node DOFs ``rear_dofs``,
     the held node's DOFs before a shift ``held_dofs`` and their coupling ``held_k`` (N/m)."""
 
     L: np.ndarray
@@ -82,7 +82,7 @@ class State(NamedTuple):
     with their supports, the contact offsets (m); loss/flange step counts (n_w, 2); the layer's
     wheel outputs (n_w, 2, fields) and the wheelsets' lateral position on the rails (n_w); the
     moving window's shifts, origin (model x of window x = 0, m) and the load of the held rail
-    node behind it on the rails' first node (N, N m; :func:`.coupled_setup.rear_anchor`)."""
+    node behind it on the rails' first node (N, N m; :func:`fstcheck.solve.time.timeline.rear_boundary`)."""
 
     q: np.ndarray
     qd: np.ndarray

@@ -70,7 +70,7 @@ EXCITATION_SAMPLES_PER_WAVELENGTH = 20.0
 #: WINDOW_FRONT_MARGINS x margin where that is longer). Chosen when the rails' lateral
 #: acceleration RMS on the seed 002 track at 50 m/s came out +12 % with 45 m ahead and -2 % with
 #: 75 m (tests/test_spatial_coupled_lateral.py); most of that was the window's former free rear
-#: end: with the held rear node (:func:`.coupled_setup.rear_anchor`) +1.75 % with 45 m ahead.
+#: end: with the held rear node (:func:`fstcheck.solve.time.timeline.rear_boundary`) +1.75 % with 45 m ahead.
 WINDOW_FRONT_MARGIN = 60.0
 
 

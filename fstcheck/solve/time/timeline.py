@@ -76,42 +76,59 @@ def clamp_front(track: TrackSystem, stiffness: float = FRONT_CLAMP_STIFFNESS) ->
     return dataclasses.replace(track, K=(track.K + sp.diags(d)).tocsr())
 
 
-def anchor_rear(track: TrackSystem) -> tuple[TrackSystem, np.ndarray, np.ndarray, np.ndarray]:
-    """The moving window's rear boundary: a copy of ``track`` (a window of whole cells, SI) whose
-    first cell keeps the share of K, M and C of the elements that join it to the cell behind,
-    with that cell's nodes held at the displacement they had when the cell was dropped.
+def rear_boundary(K, M, C, cell_dofs: int) -> tuple[dict[str, sp.csr_matrix], np.ndarray,
+                                                     np.ndarray, np.ndarray]:
+    """The moving window's held rear boundary of a periodic window (vertical and spatial model):
+    the first cell keeps the share of K, M and C (sparse (n, n), SI) of the elements that join it
+    to the cell behind, with that cell's nodes held at the displacement they had when the cell
+    was dropped.
 
-    A free rear end releases, at every shift, the shear force and bending moment the dropped rail
-    element carried (and the force of a shear hinge between the dropped and the next slab); on a
-    rail still vibrating behind the train this starts a free-end transient that runs into the
-    window's rear cells, where it passes the fixed rail sensors (seed 002 3.6 m FST at 200 km/h:
-    rail vertical acceleration RMS +173 % against the full track; the slab-joint rail node lies
-    on a cell boundary, so it is the free end for a whole cell of travel). The cells repeat
-    every ``cell_dofs`` DOFs (:class:`TrackSystem`), so the missing share is the interior cell's
-    diagonal block minus the first cell's, X[P + i, P + j] - X[i, j] (i, j < P = cell_dofs), and
-    the coupling to the held DOFs j of the dropped cell is K_ab = K[P + i, j]; the kernel adds
-    their load b = -K_ab u_held (N, N m) to the first cell, set at each shift (the held DOFs at
-    rest: no damping or inertia load). Before the first shift u_held = 0. The same boundary as
-    the spatial model's (:func:`fstcheck.solve.spatial.coupled_setup.rear_anchor`).
+    A free rear end releases, at every shift, the shear force, bending moment (and torque) the
+    dropped rail element carried (and the force of a shear hinge between the dropped and the
+    next slab); on a rail still vibrating behind the train this starts a free-end transient that
+    runs into the window's rear cells, where it passes the fixed rail sensors (seed 002 3.6 m FST
+    at 200 km/h: rail vertical acceleration RMS +173 % against the full track in the vertical
+    model, +14 % in the spatial one; the slab-joint rail node lies on a cell boundary, so it is
+    the free end for a whole cell of travel). The numbering repeats every ``cell_dofs`` DOFs, so
+    the missing share is the interior cell's diagonal block minus the first cell's,
+    X[P + i, P + j] - X[i, j] (i, j < P = cell_dofs, on the DOFs i, j an element joins to the
+    cell behind), and the coupling to the held DOFs j of the
+    dropped cell is K_ab = K[P + i, j]; the kernel adds their load b = -K_ab u_held (N, N m) to
+    the first cell, set at each shift (the held DOFs at rest: no damping or inertia load). Before
+    the first shift u_held = 0.
 
-    Returns (the anchored track, the loaded DOFs i (k,), the held DOFs j before a shift (m,),
-    K_ab (k, m) in N/m, N/rad).
+    Returns (the additions to "K", "M", "C" (n, n), the loaded DOFs i (k,), the held DOFs j
+    before a shift (m,), K_ab (k, m) in N/m, N/rad).
     """
-    nP = track.cell_dofs
-    if track.n_cells < 3 or not track.periodic:
-        raise ValueError("a moving window needs a periodic track of at least 3 cells")
-    n = track.n_dofs
+    nP = cell_dofs
+    n = K.shape[0]
+    mats = {name: sp.csr_matrix(X) for name, X in (("K", K), ("M", M), ("C", C))}
+    # the first cell's DOFs that an element joins to the cell behind (in K, M or C): the share
+    # is taken on them only, so the other rows keep their entries exactly (not the round-off of
+    # two assemblies of the same cell)
+    crossing = np.flatnonzero(np.any(np.stack([
+        np.abs(X[nP:2 * nP, :nP]).sum(axis=1).A1 for X in mats.values()]) != 0.0, axis=0))
+    ii, jj = np.meshgrid(crossing, crossing, indexing="ij")
     added = {}
-    for name in ("K", "M", "C"):
-        X = sp.csr_matrix(getattr(track, name))
-        share = (X[nP:2 * nP, nP:2 * nP] - X[:nP, :nP]).tocoo()
-        added[name] = (X + sp.coo_matrix((share.data, (share.row, share.col)), shape=(n, n))).tocsr()
-    coupling = sp.csr_matrix(track.K)[nP:2 * nP, :nP].toarray()
+    for name, X in mats.items():
+        share = (X[nP + crossing][:, nP + crossing] - X[crossing][:, crossing]).toarray()
+        added[name] = sp.csr_matrix((share.ravel(), (ii.ravel(), jj.ravel())), shape=(n, n))
+    coupling = mats["K"][nP:2 * nP, :nP].toarray()
     rows = np.flatnonzero(np.any(coupling != 0.0, axis=1))
     cols = np.flatnonzero(np.any(coupling != 0.0, axis=0))
     held_k = np.ascontiguousarray(coupling[np.ix_(rows, cols)])
-    return (dataclasses.replace(track, **added), rows.astype(np.int64), cols.astype(np.int64),
-            held_k)
+    return added, rows.astype(np.int64), cols.astype(np.int64), held_k
+
+
+def anchor_rear(track: TrackSystem) -> tuple[TrackSystem, np.ndarray, np.ndarray, np.ndarray]:
+    """A copy of ``track`` (a window of whole cells, SI) with the held rear boundary of
+    :func:`rear_boundary`; returns (the anchored track, the loaded DOFs, the held DOFs, K_ab)."""
+    if track.n_cells < 3 or not track.periodic:
+        raise ValueError("a moving window needs a periodic track of at least 3 cells")
+    added, rows, cols, held_k = rear_boundary(track.K, track.M, track.C, track.cell_dofs)
+    anchored = {name: (sp.csr_matrix(getattr(track, name)) + added[name]).tocsr()
+                for name in ("K", "M", "C")}
+    return dataclasses.replace(track, **anchored), rows, cols, held_k
 
 
 def make_timeline(vehicle: VerticalVehicle, lead_in: float, distance: float, margin: float,

@@ -55,6 +55,27 @@ def _add_rear_load(T, st, r):
 
 
 @njit(cache=True, inline="always")
+def shift_cells(T, st):
+    """The moving window's shift by one cell (vertical and spatial kernels): hold the rear
+    (:func:`_hold_rear`, before the cell is dropped), drop the rear cell and append one at rest
+    in front (u, v, a move by T.cell_dofs), window index + 1, origin + T.period (m)."""
+    _hold_rear(T, st)
+    nP = T.cell_dofs
+    u, v, a = st.u, st.v, st.a
+    n = u.shape[0]
+    for i in range(n - nP):
+        u[i] = u[i + nP]
+        v[i] = v[i + nP]
+        a[i] = a[i + nP]
+    for i in range(n - nP, n):
+        u[i] = 0.0
+        v[i] = 0.0
+        a[i] = 0.0
+    st.window[0] += 1
+    st.origin[0] += T.period
+
+
+@njit(cache=True, inline="always")
 def shift_window(T, Vh, st, w, t1, dt, solve):
     """Moving window: when the leading wheel has advanced one cell, drop the rear cell, append
     a cell at rest in front, hold the dropped cell's nodes that join the new first cell at their
@@ -66,20 +87,10 @@ def shift_window(T, Vh, st, w, t1, dt, solve):
     nP = T.cell_dofs
     if nP <= 0 or Vh.wheel_x0[0] + Vh.speed * t1 - st.origin[0] <= T.shift_at:
         return
-    _hold_rear(T, st)
+    shift_cells(T, st)
     u, v, a, y1 = st.u, st.v, st.a, st.y1
     n = u.shape[0]
     bwm = (y1.shape[0] - n) // 2
-    for i in range(n - nP):
-        u[i] = u[i + nP]
-        v[i] = v[i + nP]
-        a[i] = a[i + nP]
-    for i in range(n - nP, n):
-        u[i] = 0.0
-        v[i] = 0.0
-        a[i] = 0.0
-    st.window[0] += 1
-    st.origin[0] += T.period
     for j in range(Vh.wheel_x0.shape[0]):
         st.elem[j] -= T.elements_per_cell
         st.flex_elem[j] = -1
